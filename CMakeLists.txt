@@ -1,0 +1,53 @@
+# nsr-bullet: the Fetch manipulation benchmark in Bullet, with DDPG+HER and NSR.
+cmake_minimum_required(VERSION 3.20)
+project(nsr_bullet VERSION 0.1.0 LANGUAGES CXX)
+
+# ---------------------------------------------------------------------------------------------
+# Build settings
+# ---------------------------------------------------------------------------------------------
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra)
+
+option(NSR_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(NSR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# Where the robot description and meshes live; compiled into the binaries as the default.
+set(NSR_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}" CACHE PATH "Folder holding robots/ and meshes/")
+
+# ---------------------------------------------------------------------------------------------
+# Dependencies (all Debian 12 packages; see scripts/install_dependencies.sh)
+# ---------------------------------------------------------------------------------------------
+find_package(PkgConfig REQUIRED)
+# Bullet in double precision: the -float64 libraries of libbullet-dev.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(assimp REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# ---------------------------------------------------------------------------------------------
+# Libraries and programs, one library per code folder
+# ---------------------------------------------------------------------------------------------
+add_subdirectory(rl)
+add_subdirectory(sim)
+add_subdirectory(render)
+add_subdirectory(experiments)
+
+if(NSR_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(NSR_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,18 @@
+# nsr_sim: URDF -> Bullet multibody, the world, end-effector control and (later) the Fetch tasks.
+add_library(nsr_sim
+  collision_filter.cpp
+  fetch_robot.cpp
+  joint_spring_damper_constraint.cpp
+  mesh_library.cpp
+  physics_world.cpp
+  robot_model.cpp
+  soft_constraint.cpp
+  soft_weld_constraint.cpp
+  urdf_loader.cpp
+)
+target_include_directories(nsr_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(nsr_sim PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
+target_link_libraries(nsr_sim
+  PUBLIC PkgConfig::BULLET Eigen3::Eigen
+  PRIVATE ${urdfdom_LIBRARIES} assimp::assimp)
+target_include_directories(nsr_sim PRIVATE ${urdfdom_INCLUDE_DIRS})

@@ -1,0 +1,189 @@
+#include "sim/fetch_robot.h"
+
+#include <algorithm>
+
+#include "sim/joint_spring_damper_constraint.h"
+#include "sim/mesh_library.h"
+#include "sim/physics_world.h"
+#include "sim/soft_weld_constraint.h"
+#include "sim/urdf_loader.h"
+
+namespace nsr::sim {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// The benchmark's robot settings (Gymnasium-Robotics robot.xml / shared.xml; see docs/physics.md)
+// ---------------------------------------------------------------------------------------------
+
+// MuJoCo's joint armature on the arm (kg m^2), emulated as rotor inertia.
+constexpr double kArmArmature = 1.0;
+constexpr double kForearmRollArmature = 2.7538;
+// forearm_roll has a spring of 10 N m/rad towards 0.
+constexpr double kForearmRollStiffness = 10.0;
+// The weld's solref (0.02, 1) and solimp (0.9, 0.95, 0.001).
+constexpr SoftConstraintParameters kWeldParameters{0.02, 1.0, 0.9, 0.95, 0.001, 0.5, 2.0};
+// Sliding friction 1 everywhere on the robot; the fingers add torsional friction 0.05 m.
+constexpr double kRobotFriction = 1.0;
+constexpr double kFingerTorsionalFriction = 0.05;
+
+UrdfLoadOptions fetch_load_options(const FetchRobotOptions& options) {
+  UrdfLoadOptions load;
+  load.X_WRoot = Eigen::Isometry3d::Identity();
+  load.X_WRoot.translation() = options.p_WBase;
+  load.locked_joints["torso_lift_joint"] = options.torso_position_m;
+  for (const char* joint : kFetchArmJointNames) load.joint_armature[joint] = kArmArmature;
+  load.joint_armature["forearm_roll_joint"] = kForearmRollArmature;
+  load.excluded_collision_pairs = {{"r_gripper_finger_link", "l_gripper_finger_link"},
+                                   {"torso_lift_link", "torso_fixed_link"},
+                                   {"torso_lift_link", "shoulder_pan_link"}};
+  load.default_surface.sliding_friction = kRobotFriction;
+  SurfaceProperties finger;
+  finger.sliding_friction = kRobotFriction;
+  finger.torsional_friction_m = kFingerTorsionalFriction;
+  load.link_surfaces["r_gripper_finger_link"] = finger;
+  load.link_surfaces["l_gripper_finger_link"] = finger;
+  return load;
+}
+
+}  // namespace
+
+std::string FetchRobotOptions::default_fetch_urdf_path() {
+  return project_data_directory() + "/robots/fetch.urdf";
+}
+
+Eigen::Quaterniond FetchRobot::gripper_down_orientation() {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Construction
+// ---------------------------------------------------------------------------------------------
+
+FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
+    : world_(world), options_(options) {
+  MeshLibrary meshes;
+  model_ = load_urdf(options_.urdf_path, world_, meshes, fetch_load_options(options_));
+  for (int i = 0; i < 7; ++i) arm_joint_indices_[i] = model_->joint_index(kFetchArmJointNames[i]);
+  finger_joint_indices_ = {model_->joint_index("r_gripper_finger_joint"),
+                           model_->joint_index("l_gripper_finger_joint")};
+  gripper_frame_ = model_->frame_index("gripper_link");
+  grip_frame_ = model_->frame_index("grip");
+
+  // Arm: implicit joint damping from the URDF, plus forearm_roll's spring.
+  std::vector<JointDrive> arm;
+  for (int joint : arm_joint_indices_) {
+    JointDrive drive;
+    drive.joint = joint;
+    drive.damping = model_->joints()[joint].damping;
+    if (model_->joints()[joint].name == "forearm_roll_joint") drive.stiffness = kForearmRollStiffness;
+    arm.push_back(drive);
+  }
+  arm_drive_ = std::make_unique<JointSpringDamperConstraint>(*model_, arm);
+  world_.add_multibody_constraint(arm_drive_.get());
+
+  // Fingers: MuJoCo position actuators (kp 30000) with the joints' damping, solved implicitly.
+  std::vector<JointDrive> fingers;
+  for (int joint : finger_joint_indices_) {
+    JointDrive drive;
+    drive.joint = joint;
+    drive.stiffness = kFingerStiffness_N_m;
+    drive.damping = model_->joints()[joint].damping;
+    drive.lower_limit = model_->joints()[joint].lower;
+    drive.upper_limit = model_->joints()[joint].upper;
+    fingers.push_back(drive);
+  }
+  finger_drive_ = std::make_unique<JointSpringDamperConstraint>(*model_, fingers);
+  world_.add_multibody_constraint(finger_drive_.get());
+
+  weld_ = std::make_unique<SoftWeldConstraint>(*model_, gripper_frame_, kWeldParameters);
+  world_.add_multibody_constraint(weld_.get());
+}
+
+FetchRobot::~FetchRobot() {
+  world_.remove_multibody_constraint(weld_.get());
+  world_.remove_multibody_constraint(finger_drive_.get());
+  world_.remove_multibody_constraint(arm_drive_.get());
+  weld_.reset();
+  finger_drive_.reset();
+  arm_drive_.reset();
+  model_.reset();
+}
+
+// ---------------------------------------------------------------------------------------------
+// State
+// ---------------------------------------------------------------------------------------------
+
+void FetchRobot::set_arm_joint_positions(const std::array<double, 7>& q) {
+  for (int i = 0; i < 7; ++i) {
+    model_->set_joint_position(arm_joint_indices_[i], q[i]);
+    model_->set_joint_velocity(arm_joint_indices_[i], 0.0);
+  }
+  model_->update_kinematics();
+  weld_->set_target(X_WGripper());
+}
+
+std::array<double, 7> FetchRobot::arm_joint_positions() const {
+  std::array<double, 7> q{};
+  for (int i = 0; i < 7; ++i) q[i] = model_->joint_position(arm_joint_indices_[i]);
+  return q;
+}
+
+Eigen::Isometry3d FetchRobot::X_WGripper() const { return model_->X_WF(gripper_frame_); }
+
+Eigen::Vector3d FetchRobot::p_WGrip() const { return model_->X_WF(grip_frame_).translation(); }
+
+Eigen::Vector3d FetchRobot::v_WGrip() const {
+  return model_->point_velocity_W(grip_frame_, p_WGrip());
+}
+
+Eigen::Vector2d FetchRobot::finger_positions() const {
+  return {model_->joint_position(finger_joint_indices_[0]),
+          model_->joint_position(finger_joint_indices_[1])};
+}
+
+Eigen::Vector2d FetchRobot::finger_velocities() const {
+  return {model_->joint_velocity(finger_joint_indices_[0]),
+          model_->joint_velocity(finger_joint_indices_[1])};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Control
+// ---------------------------------------------------------------------------------------------
+
+void FetchRobot::setup(double gripper_extra_height_m) {
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.linear() = gripper_down_orientation().toRotationMatrix();
+  X_WT.translation() = p_WGrip() + Eigen::Vector3d(-0.498, 0.005, -0.431 + gripper_extra_height_m);
+  weld_->set_target(X_WT);
+  for (int f = 0; f < 2; ++f) finger_drive_->drive(f).target_position = 0.0;
+  world_.step(10 * kSubstepsPerEnvStep);
+}
+
+void FetchRobot::set_action(const Eigen::Vector4d& action) {
+  const Eigen::Vector4d a = action.cwiseMax(-1.0).cwiseMin(1.0);
+  // Re-anchor the weld at the gripper's current pose, then offset it (never accumulate).
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.linear() = gripper_down_orientation().toRotationMatrix();
+  X_WT.translation() = X_WGripper().translation() + kActionScale_m * a.head<3>();
+  weld_->set_target(X_WT);
+  // As MuJoCo: the control is clipped to [0, 0.2]; the joint limit [0, 0.05] stops the finger.
+  for (int f = 0; f < 2; ++f) {
+    const double q = model_->joint_position(finger_joint_indices_[f]);
+    finger_drive_->drive(f).target_position =
+        options_.block_gripper ? 0.0 : std::clamp(q + a[3], 0.0, kFingerControlMax_m);
+  }
+}
+
+void FetchRobot::after_env_step() {
+  if (!options_.block_gripper) return;
+  for (int joint : finger_joint_indices_) model_->set_joint_position(joint, 0.0);
+  model_->update_kinematics();
+}
+
+void FetchRobot::step(const Eigen::Vector4d& action) {
+  set_action(action);
+  world_.step(kSubstepsPerEnvStep);
+  after_env_step();
+}
+
+}  // namespace nsr::sim

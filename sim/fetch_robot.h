@@ -1,0 +1,118 @@
+#pragma once
+// The Fetch arm of the Gymnasium-Robotics benchmark, loaded from the project's own URDF into a
+// PhysicsWorld, with the benchmark's end-effector control (the mocap weld) and finger servos.
+
+#include <array>
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "sim/robot_model.h"
+
+namespace nsr::sim {
+
+class PhysicsWorld;
+class SoftWeldConstraint;
+class JointSpringDamperConstraint;
+
+// ---------------------------------------------------------------------------------------------
+// Options
+// ---------------------------------------------------------------------------------------------
+
+// Everything that differs between the uses of the robot (tasks, the fk command, tests).
+struct FetchRobotOptions {
+  // The URDF to load; defaults to the project's robots/fetch.urdf.
+  std::string urdf_path = default_fetch_urdf_path();
+  // World position of the base_link origin (Push and PickAndPlace: (0.6919, 0.7441, 0)).
+  Eigen::Vector3d p_WBase{0.6919, 0.7441, 0.0};
+  // The torso lift is locked at this position (the benchmark holds it at 0).
+  double torso_position_m = 0.0;
+  // Blocked gripper (Reach, Push, Slide): a[3] is ignored and the fingers are reset to 0 after
+  // every env step, as the benchmark's step callback does.
+  bool block_gripper = false;
+
+  // Path of the project's robots/fetch.urdf (from the build's data folder).
+  static std::string default_fetch_urdf_path();
+};
+
+// The seven arm joints in the order the fk command and the tests use.
+inline constexpr std::array<const char*, 7> kFetchArmJointNames = {
+    "shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint", "elbow_flex_joint",
+    "forearm_roll_joint", "wrist_flex_joint",    "wrist_roll_joint"};
+
+// ---------------------------------------------------------------------------------------------
+// FetchRobot
+// ---------------------------------------------------------------------------------------------
+
+// The robot in a world: load, setup, one env step of end-effector control, and state queries.
+class FetchRobot {
+ public:
+  // Env-step constants of the benchmark.
+  static constexpr int kSubstepsPerEnvStep = 20;         // 20 x 0.002 s = 0.04 s
+  static constexpr double kActionScale_m = 0.05;         // a[0:3] * 0.05 m per step
+  static constexpr double kFingerControlMax_m = 0.2;     // finger ctrlrange [0, 0.2]
+  static constexpr double kFingerStiffness_N_m = 30000;  // position actuator kp
+
+  // Loads the URDF into `world` (which must outlive the robot). Throws std::runtime_error with
+  // the file and element on bad input.
+  FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options = {});
+  ~FetchRobot();
+  FetchRobot(const FetchRobot&) = delete;
+  FetchRobot& operator=(const FetchRobot&) = delete;
+
+  // ------------------------------------------------------------------ kinematic state access
+  // Sets the seven arm joints (kFetchArmJointNames order), zero velocities, and updates the
+  // kinematics; used by the fk command and to reset.
+  void set_arm_joint_positions(const std::array<double, 7>& q);
+  // The seven arm joint positions in kFetchArmJointNames order.
+  std::array<double, 7> arm_joint_positions() const;
+  // Pose of gripper_link in world.
+  Eigen::Isometry3d X_WGripper() const;
+  // World position of the `grip` frame (gripper_link + 0.02 m along its x): the benchmark's
+  // end-effector point.
+  Eigen::Vector3d p_WGrip() const;
+  // World linear velocity of the grip point (m/s).
+  Eigen::Vector3d v_WGrip() const;
+  // Finger joint positions (r, l) in metres; positive opens.
+  Eigen::Vector2d finger_positions() const;
+  // Finger joint velocities (r, l) in m/s.
+  Eigen::Vector2d finger_velocities() const;
+
+  // ------------------------------------------------------------------ control
+  // The benchmark's setup: the weld target is set to grip + (-0.498, 0.005, -0.431 + h) with the
+  // gripper pointing down, and 200 physics substeps pull the arm there.
+  void setup(double gripper_extra_height_m);
+  // Sets the controls for one env step from a 4-D action (clipped to [-1, 1]): the weld target
+  // is re-anchored at the gripper's current pose plus 0.05 m * a[0:3], with the fixed downward
+  // orientation; each finger's servo target is clip(q + a[3], 0, 0.2) (unless blocked).
+  void set_action(const Eigen::Vector4d& action);
+  // Runs after the physics substeps of an env step: in blocked mode resets the fingers to 0.
+  void after_env_step();
+  // set_action + 20 world substeps + after_env_step.
+  void step(const Eigen::Vector4d& action);
+
+  // The multibody model (links, joints, frames) behind the robot.
+  const RobotModel& model() const { return *model_; }
+  RobotModel& model() { return *model_; }
+  const FetchRobotOptions& options() const { return options_; }
+
+  // The fixed gripper orientation held by the weld: +90 deg about world y, (w,x,y,z) =
+  // (0.7071, 0, 0.7071, 0): gripper x points to world -z.
+  static Eigen::Quaterniond gripper_down_orientation();
+
+ private:
+  PhysicsWorld& world_;
+  FetchRobotOptions options_;
+  std::unique_ptr<RobotModel> model_;
+  std::unique_ptr<SoftWeldConstraint> weld_;
+  std::unique_ptr<JointSpringDamperConstraint> arm_drive_;
+  std::unique_ptr<JointSpringDamperConstraint> finger_drive_;
+  std::array<int, 7> arm_joint_indices_{};  // indices into model_->joints()
+  std::array<int, 2> finger_joint_indices_{};  // (r, l)
+  int gripper_frame_ = -1;                  // frame index of gripper_link
+  int grip_frame_ = -1;                     // frame index of grip
+};
+
+}  // namespace nsr::sim

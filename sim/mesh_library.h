@@ -1,0 +1,37 @@
+#pragma once
+// Triangle meshes read from disk with assimp, loaded once per path and shared.
+
+#include <array>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace nsr::sim {
+
+// A triangle mesh in its file's coordinates (metres).
+struct TriangleMesh {
+  std::string path;                                   // the file it came from
+  std::vector<Eigen::Vector3d> vertices;              // vertex positions
+  std::vector<std::array<int, 3>> triangles;          // vertex indices, counter-clockwise
+  Eigen::Vector3d bounding_box_min = Eigen::Vector3d::Zero();  // axis-aligned bounds
+  Eigen::Vector3d bounding_box_max = Eigen::Vector3d::Zero();
+};
+
+// Loads meshes (OBJ, STL, PLY, ... anything assimp reads) and keeps them by path.
+class MeshLibrary {
+ public:
+  // Returns the mesh at `path`, loading it on first use. Throws std::runtime_error naming the
+  // file if it is missing, unreadable, or has no triangles.
+  std::shared_ptr<const TriangleMesh> load(const std::string& path);
+
+  // Number of distinct meshes loaded so far.
+  int size() const { return static_cast<int>(meshes_.size()); }
+
+ private:
+  std::map<std::string, std::shared_ptr<const TriangleMesh>> meshes_;
+};
+
+}  // namespace nsr::sim

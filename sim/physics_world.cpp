@@ -1,0 +1,219 @@
+#include "sim/physics_world.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+
+#include "sim/bullet_conversions.h"
+#include "sim/collision_filter.h"
+
+namespace nsr::sim {
+
+// ---------------------------------------------------------------------------------------------
+// Bullet objects, destroyed in reverse order of construction
+// ---------------------------------------------------------------------------------------------
+
+struct BulletWorldParts {
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher{&configuration};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  CollisionFilter filter;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+};
+
+namespace {
+
+// MuJoCo combines the friction coefficients of two geoms with the maximum (Bullet: product).
+btScalar max_friction(const btCollisionObject* a, const btCollisionObject* b) {
+  return std::max(a->getFriction(), b->getFriction());
+}
+btScalar max_spinning_friction(const btCollisionObject* a, const btCollisionObject* b) {
+  return std::max(a->getSpinningFriction(), b->getSpinningFriction());
+}
+btScalar max_rolling_friction(const btCollisionObject* a, const btCollisionObject* b) {
+  return std::max(a->getRollingFriction(), b->getRollingFriction());
+}
+
+void apply_surface(btCollisionObject& object, const SurfaceProperties& surface) {
+  object.setFriction(surface.sliding_friction);
+  object.setSpinningFriction(surface.torsional_friction_m);
+  object.setRollingFriction(surface.rolling_friction_m);
+  object.setRestitution(surface.restitution);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Construction
+// ---------------------------------------------------------------------------------------------
+
+PhysicsWorld::PhysicsWorld(const WorldSettings& settings)
+    : settings_(settings), parts_(std::make_unique<BulletWorldParts>()) {
+  // Bullet keeps the combine rules in globals; every world of the project uses the max rule.
+  gCalculateCombinedFrictionCallback = &max_friction;
+  gCalculateCombinedSpinningFrictionCallback = &max_spinning_friction;
+  gCalculateCombinedRollingFrictionCallback = &max_rolling_friction;
+
+  btMultiBodyDynamicsWorld& world = parts_->world;
+  world.setGravity(to_bullet(settings_.gravity_W));
+  world.getPairCache()->setOverlapFilterCallback(&parts_->filter);
+  btContactSolverInfo& info = world.getSolverInfo();
+  info.m_numIterations = settings_.solver_iterations;
+  info.m_erp = settings_.contact_erp;
+  info.m_erp2 = settings_.contact_erp;
+  info.m_splitImpulse = false;  // not implemented for multibodies: keep one rule for all
+  info.m_linearSlop = settings_.linear_slop_m;
+  info.m_globalCfm = 0.0;
+  info.m_timeStep = settings_.timestep_s;
+}
+
+PhysicsWorld::~PhysicsWorld() {
+  for (auto& body : parts_->bodies) parts_->world.removeRigidBody(body.get());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Stepping
+// ---------------------------------------------------------------------------------------------
+
+void PhysicsWorld::step(int substeps) {
+  for (int i = 0; i < substeps; ++i) {
+    for (SubstepListener* listener : listeners_) listener->before_substep(settings_.timestep_s);
+    // maxSubSteps = 0: exactly one internal step of timestep_s, no interpolation.
+    parts_->world.stepSimulation(settings_.timestep_s, 0, settings_.timestep_s);
+    time_s_ += settings_.timestep_s;
+    for (SubstepListener* listener : listeners_) listener->after_substep();
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bodies
+// ---------------------------------------------------------------------------------------------
+
+BodyHandle PhysicsWorld::add_rigid_body(std::unique_ptr<btCollisionShape> shape,
+                                        const Eigen::Isometry3d& X_WB, double mass_kg,
+                                        const SurfaceProperties& surface) {
+  btCollisionShape* owned = own_shape(std::move(shape));
+  btVector3 inertia(0, 0, 0);
+  if (mass_kg > 0) owned->calculateLocalInertia(mass_kg, inertia);
+  btRigidBody::btRigidBodyConstructionInfo info(mass_kg, nullptr, owned, inertia);
+  info.m_startWorldTransform = to_bullet(X_WB);
+  info.m_linearDamping = 0.0;
+  info.m_angularDamping = 0.0;
+  auto body = std::make_unique<btRigidBody>(info);
+  apply_surface(*body, surface);
+  if (mass_kg > 0) body->setActivationState(DISABLE_DEACTIVATION);
+  parts_->world.addRigidBody(body.get());
+  parts_->bodies.push_back(std::move(body));
+  return BodyHandle{static_cast<int>(parts_->bodies.size()) - 1};
+}
+
+BodyHandle PhysicsWorld::add_ground_plane(double height_m, const SurfaceProperties& surface) {
+  auto plane = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), height_m);
+  return add_rigid_body(std::move(plane), Eigen::Isometry3d::Identity(), 0.0, surface);
+}
+
+BodyHandle PhysicsWorld::add_static_box(const Eigen::Vector3d& p_WB,
+                                        const Eigen::Vector3d& half_extents_m,
+                                        const SurfaceProperties& surface) {
+  auto box = std::make_unique<btBoxShape>(to_bullet(half_extents_m));
+  box->setMargin(0.0);
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() = p_WB;
+  return add_rigid_body(std::move(box), X_WB, 0.0, surface);
+}
+
+BodyHandle PhysicsWorld::add_free_box(const Eigen::Isometry3d& X_WB,
+                                      const Eigen::Vector3d& half_extents_m, double mass_kg,
+                                      const SurfaceProperties& surface) {
+  auto box = std::make_unique<btBoxShape>(to_bullet(half_extents_m));
+  box->setMargin(0.001);
+  return add_rigid_body(std::move(box), X_WB, mass_kg, surface);
+}
+
+BodyHandle PhysicsWorld::add_free_cylinder(const Eigen::Isometry3d& X_WB, double radius_m,
+                                           double half_height_m, double mass_kg,
+                                           const SurfaceProperties& surface) {
+  auto cylinder = std::make_unique<btCylinderShapeZ>(btVector3(radius_m, radius_m, half_height_m));
+  cylinder->setMargin(0.001);
+  return add_rigid_body(std::move(cylinder), X_WB, mass_kg, surface);
+}
+
+Eigen::Isometry3d PhysicsWorld::body_pose(BodyHandle body) const {
+  return to_eigen(parts_->bodies.at(body.index)->getWorldTransform());
+}
+
+Eigen::Vector3d PhysicsWorld::body_linear_velocity(BodyHandle body) const {
+  return to_eigen(parts_->bodies.at(body.index)->getLinearVelocity());
+}
+
+Eigen::Vector3d PhysicsWorld::body_angular_velocity(BodyHandle body) const {
+  return to_eigen(parts_->bodies.at(body.index)->getAngularVelocity());
+}
+
+void PhysicsWorld::set_body_pose(BodyHandle body, const Eigen::Isometry3d& X_WB) {
+  btRigidBody& rigid = *parts_->bodies.at(body.index);
+  rigid.setWorldTransform(to_bullet(X_WB));
+  rigid.setInterpolationWorldTransform(rigid.getWorldTransform());
+  rigid.setLinearVelocity(btVector3(0, 0, 0));
+  rigid.setAngularVelocity(btVector3(0, 0, 0));
+  rigid.clearForces();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Collision filtering and statistics
+// ---------------------------------------------------------------------------------------------
+
+void PhysicsWorld::exclude_collision_pair(const btCollisionObject* a, const btCollisionObject* b) {
+  parts_->filter.exclude(a, b);
+}
+
+int PhysicsWorld::contact_point_count() const {
+  int count = 0;
+  btCollisionDispatcher& dispatcher = parts_->dispatcher;
+  for (int i = 0; i < dispatcher.getNumManifolds(); ++i)
+    count += dispatcher.getManifoldByIndexInternal(i)->getNumContacts();
+  return count;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Raw access
+// ---------------------------------------------------------------------------------------------
+
+btMultiBodyDynamicsWorld& PhysicsWorld::bullet_world() { return parts_->world; }
+
+btCollisionShape* PhysicsWorld::own_shape(std::unique_ptr<btCollisionShape> shape) {
+  parts_->shapes.push_back(std::move(shape));
+  return parts_->shapes.back().get();
+}
+
+void PhysicsWorld::add_multibody_constraint(btMultiBodyConstraint* constraint) {
+  parts_->world.addMultiBodyConstraint(constraint);
+}
+
+void PhysicsWorld::remove_multibody_constraint(btMultiBodyConstraint* constraint) {
+  parts_->world.removeMultiBodyConstraint(constraint);
+}
+
+void PhysicsWorld::add_substep_listener(SubstepListener* listener) {
+  listeners_.push_back(listener);
+}
+
+void PhysicsWorld::remove_substep_listener(SubstepListener* listener) {
+  listeners_.erase(std::remove(listeners_.begin(), listeners_.end(), listener), listeners_.end());
+}
+
+}  // namespace nsr::sim

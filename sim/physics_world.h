@@ -1,0 +1,128 @@
+#pragma once
+// The Bullet multibody world of the project: gravity, the fixed 0.002 s step, solver settings,
+// collision filtering, and static and free primitive bodies (table, floor, object).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+class btMultiBodyDynamicsWorld;
+class btCollisionObject;
+class btCollisionShape;
+class btRigidBody;
+class btMultiBodyConstraint;
+
+namespace nsr::sim {
+
+class CollisionFilter;
+struct BulletWorldParts;
+
+// ---------------------------------------------------------------------------------------------
+// Settings
+// ---------------------------------------------------------------------------------------------
+
+// Physics settings of the world. The defaults are the benchmark's (see docs/physics.md).
+struct WorldSettings {
+  Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};  // m/s^2
+  double timestep_s = 0.002;                   // one physics substep
+  // Sequential-impulse iterations per substep. Enough for the weld, the finger servos and a
+  // 2 kg cube squeezed between the fingers to converge (docs/physics.md).
+  int solver_iterations = 30;
+  // Contact error reduction (fraction of penetration removed per substep).
+  double contact_erp = 0.2;
+  // Penetration allowed before contacts push back (m).
+  double linear_slop_m = 0.0;
+};
+
+// Surface properties of a body (combined between two bodies with the max rule, as MuJoCo).
+struct SurfaceProperties {
+  double sliding_friction = 1.0;
+  double torsional_friction_m = 0.0;  // Bullet's spinning friction
+  double rolling_friction_m = 0.0;
+  double restitution = 0.0;
+};
+
+// Handle of a primitive body added to the world.
+struct BodyHandle {
+  int index = -1;
+};
+
+// ---------------------------------------------------------------------------------------------
+// PhysicsWorld
+// ---------------------------------------------------------------------------------------------
+
+// Owns the Bullet world and every shape and body in it; steps it with a fixed timestep.
+class PhysicsWorld {
+ public:
+  explicit PhysicsWorld(const WorldSettings& settings = {});
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  // ------------------------------------------------------------------ stepping
+  // Advances `substeps` fixed steps of settings().timestep_s.
+  void step(int substeps = 1);
+  // Simulated time since construction (s).
+  double time_s() const { return time_s_; }
+  const WorldSettings& settings() const { return settings_; }
+
+  // ------------------------------------------------------------------ bodies
+  // An infinite static plane z = height (the floor).
+  BodyHandle add_ground_plane(double height_m, const SurfaceProperties& surface = {});
+  // A static box (a table) with its centre at p_WB and the given half-extents.
+  BodyHandle add_static_box(const Eigen::Vector3d& p_WB, const Eigen::Vector3d& half_extents_m,
+                            const SurfaceProperties& surface = {});
+  // A free box (the cube) of the given mass with its pose X_WB.
+  BodyHandle add_free_box(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& half_extents_m,
+                          double mass_kg, const SurfaceProperties& surface = {});
+  // A free cylinder along its z (the puck) of the given mass with its pose X_WB.
+  BodyHandle add_free_cylinder(const Eigen::Isometry3d& X_WB, double radius_m,
+                               double half_height_m, double mass_kg,
+                               const SurfaceProperties& surface = {});
+  // Pose and velocities of a free body.
+  Eigen::Isometry3d body_pose(BodyHandle body) const;
+  Eigen::Vector3d body_linear_velocity(BodyHandle body) const;
+  Eigen::Vector3d body_angular_velocity(BodyHandle body) const;
+  // Places a free body and sets its velocities to zero.
+  void set_body_pose(BodyHandle body, const Eigen::Isometry3d& X_WB);
+
+  // ------------------------------------------------------------------ collision filtering
+  // Never generate contacts between these two collision objects.
+  void exclude_collision_pair(const btCollisionObject* a, const btCollisionObject* b);
+  // Number of contact points found in the last substep (for benchmarks).
+  int contact_point_count() const;
+
+  // ------------------------------------------------------------------ raw access for sim/
+  btMultiBodyDynamicsWorld& bullet_world();
+  // Keeps a shape alive as long as the world.
+  btCollisionShape* own_shape(std::unique_ptr<btCollisionShape> shape);
+  // Adds / removes a multibody constraint (owned by the caller) to / from the Bullet world.
+  void add_multibody_constraint(btMultiBodyConstraint* constraint);
+  void remove_multibody_constraint(btMultiBodyConstraint* constraint);
+
+  // Something told before every substep (controllers that compute per-substep state).
+  class SubstepListener {
+   public:
+    virtual ~SubstepListener() = default;
+    // Called before each substep with the substep length.
+    virtual void before_substep(double /*dt_s*/) {}
+    // Called after each substep.
+    virtual void after_substep() {}
+  };
+  void add_substep_listener(SubstepListener* listener);
+  void remove_substep_listener(SubstepListener* listener);
+
+ private:
+  BodyHandle add_rigid_body(std::unique_ptr<btCollisionShape> shape, const Eigen::Isometry3d& X_WB,
+                            double mass_kg, const SurfaceProperties& surface);
+
+  WorldSettings settings_;
+  std::unique_ptr<BulletWorldParts> parts_;
+  std::vector<SubstepListener*> listeners_;
+  double time_s_ = 0.0;
+};
+
+}  // namespace nsr::sim

@@ -1,0 +1,171 @@
+#include "sim/robot_model.h"
+
+#include <stdexcept>
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include "sim/bullet_conversions.h"
+#include "sim/physics_world.h"
+
+#ifndef NSR_DATA_DIR
+#error "NSR_DATA_DIR must be defined by the build"
+#endif
+
+namespace nsr::sim {
+
+std::string project_data_directory() { return NSR_DATA_DIR; }
+
+// ---------------------------------------------------------------------------------------------
+// Construction and ownership
+// ---------------------------------------------------------------------------------------------
+
+RobotModel::RobotModel(PhysicsWorld& world, std::string name)
+    : world_(world), name_(std::move(name)) {
+  world_.add_substep_listener(this);
+}
+
+RobotModel::~RobotModel() {
+  world_.remove_substep_listener(this);
+  btMultiBodyDynamicsWorld& bullet = world_.bullet_world();
+  for (btMultiBodyConstraint* constraint : constraints_) {
+    world_.remove_multibody_constraint(constraint);
+    delete constraint;
+  }
+  for (btMultiBodyLinkCollider* collider : colliders_) {
+    bullet.removeCollisionObject(collider);
+    delete collider;
+  }
+  if (multibody_ != nullptr) {
+    bullet.removeMultiBody(multibody_);
+    delete multibody_;
+  }
+}
+
+void RobotModel::set_multibody(btMultiBody* multibody) {
+  multibody_ = multibody;
+  world_.bullet_world().addMultiBody(multibody_);
+  const int n_dofs = 6 + multibody_->getNumDofs();
+  jacobian_.resize(n_dofs, 0.0);
+  scratch_r_.resize(2 * n_dofs + 6);
+  scratch_v_.resize(multibody_->getNumLinks() + 1);
+  scratch_m_.resize(multibody_->getNumLinks() + 1);
+}
+
+void RobotModel::add_collider(btMultiBodyLinkCollider* collider, int bullet_link) {
+  colliders_.push_back(collider);
+  collider_by_link_[bullet_link] = collider;
+}
+
+void RobotModel::add_constraint(btMultiBodyConstraint* constraint) {
+  constraints_.push_back(constraint);
+  world_.add_multibody_constraint(constraint);
+}
+
+void RobotModel::add_joint(JointInfo joint) {
+  joint_by_name_[joint.name] = static_cast<int>(joints_.size());
+  joints_.push_back(std::move(joint));
+}
+
+void RobotModel::add_frame(FrameInfo frame) {
+  frame_by_name_[frame.name] = static_cast<int>(frames_.size());
+  frames_.push_back(std::move(frame));
+}
+
+void RobotModel::add_visual(VisualInfo visual) { visuals_.push_back(std::move(visual)); }
+
+// ---------------------------------------------------------------------------------------------
+// Lookup
+// ---------------------------------------------------------------------------------------------
+
+int RobotModel::joint_index(const std::string& joint_name) const {
+  auto found = joint_by_name_.find(joint_name);
+  if (found == joint_by_name_.end())
+    throw std::out_of_range("robot '" + name_ + "' has no moving joint '" + joint_name + "'");
+  return found->second;
+}
+
+int RobotModel::frame_index(const std::string& frame_name) const {
+  auto found = frame_by_name_.find(frame_name);
+  if (found == frame_by_name_.end())
+    throw std::out_of_range("robot '" + name_ + "' has no link '" + frame_name + "'");
+  return found->second;
+}
+
+bool RobotModel::has_frame(const std::string& frame_name) const {
+  return frame_by_name_.count(frame_name) > 0;
+}
+
+const btMultiBodyLinkCollider* RobotModel::collider_of_frame(int frame) const {
+  auto found = collider_by_link_.find(frames_.at(frame).bullet_link);
+  return found == collider_by_link_.end() ? nullptr : found->second;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Joint state
+// ---------------------------------------------------------------------------------------------
+
+double RobotModel::joint_position(int joint) const {
+  return multibody_->getJointPos(joints_[joint].bullet_link);
+}
+
+double RobotModel::joint_velocity(int joint) const {
+  return multibody_->getJointVel(joints_[joint].bullet_link);
+}
+
+void RobotModel::set_joint_position(int joint, double q) {
+  multibody_->setJointPos(joints_[joint].bullet_link, q);
+}
+
+void RobotModel::set_joint_velocity(int joint, double qdot) {
+  multibody_->setJointVel(joints_[joint].bullet_link, qdot);
+}
+
+void RobotModel::update_kinematics() {
+  multibody_->forwardKinematics(world_to_local_, local_origin_);
+  multibody_->updateCollisionObjectWorldTransforms(world_to_local_, local_origin_);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Kinematics
+// ---------------------------------------------------------------------------------------------
+
+Eigen::Isometry3d RobotModel::X_WF(int frame) const {
+  const FrameInfo& info = frames_[frame];
+  const btTransform X_WI = info.bullet_link < 0
+                               ? multibody_->getBaseWorldTransform()
+                               : multibody_->getLink(info.bullet_link).m_cachedWorldTransform;
+  return to_eigen(X_WI) * info.X_IF;
+}
+
+double RobotModel::project_velocity(int bullet_link, const Eigen::Vector3d& p_WP,
+                                    const btVector3& angular, const btVector3& linear) const {
+  if (bullet_link < 0) return 0.0;  // the fixed base does not move
+  multibody_->fillConstraintJacobianMultiDof(bullet_link, to_bullet(p_WP), angular, linear,
+                                             &jacobian_[0], scratch_r_, scratch_v_, scratch_m_);
+  const btScalar* qdot = multibody_->getVelocityVector();
+  double sum = 0.0;
+  for (int i = 0; i < jacobian_.size(); ++i) sum += jacobian_[i] * qdot[i];
+  return sum;
+}
+
+Eigen::Vector3d RobotModel::point_velocity_W(int frame, const Eigen::Vector3d& p_WP) const {
+  const int link = frames_[frame].bullet_link;
+  const btVector3 zero(0, 0, 0);
+  return {project_velocity(link, p_WP, zero, btVector3(1, 0, 0)),
+          project_velocity(link, p_WP, zero, btVector3(0, 1, 0)),
+          project_velocity(link, p_WP, zero, btVector3(0, 0, 1))};
+}
+
+Eigen::Vector3d RobotModel::angular_velocity_W(int frame) const {
+  const int link = frames_[frame].bullet_link;
+  const btVector3 zero(0, 0, 0);
+  const Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  return {project_velocity(link, p, btVector3(1, 0, 0), zero),
+          project_velocity(link, p, btVector3(0, 1, 0), zero),
+          project_velocity(link, p, btVector3(0, 0, 1), zero)};
+}
+
+}  // namespace nsr::sim

@@ -1,0 +1,90 @@
+#include "sim/soft_weld_constraint.h"
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+
+#include "sim/bullet_conversions.h"
+#include "sim/island_id.h"
+#include "sim/robot_model.h"
+
+namespace nsr::sim {
+
+SoftWeldConstraint::SoftWeldConstraint(RobotModel& robot, int frame,
+                                       const SoftConstraintParameters& parameters)
+    // Body B = body A with an all-zero Jacobian: the weld's other end is the fixed world.
+    : btMultiBodyConstraint(&robot.multibody(), &robot.multibody(),
+                            robot.frames().at(frame).bullet_link, -1, 6, false,
+                            MULTIBODY_CONSTRAINT_FIXED),
+      robot_(robot),
+      frame_(frame),
+      parameters_(parameters) {
+  m_maxAppliedImpulse = SIMD_INFINITY;
+  X_WT_ = robot_.X_WF(frame_);
+  finalizeMultiDof();
+  robot_.world().add_substep_listener(this);
+}
+
+SoftWeldConstraint::~SoftWeldConstraint() { robot_.world().remove_substep_listener(this); }
+
+void SoftWeldConstraint::finalizeMultiDof() {
+  allocateJacobiansMultiDof();
+  m_numDofsFinalized = m_jacSizeBoth;
+}
+
+int SoftWeldConstraint::getIslandIdA() const { return multibody_island_id(*m_bodyA, m_linkA); }
+
+int SoftWeldConstraint::getIslandIdB() const { return getIslandIdA(); }
+
+void SoftWeldConstraint::before_substep(double dt_s) {
+  // Violation r: position of F minus target (rows 0-2), then the rotation vector taking the
+  // target orientation to F's (rows 3-5), both in world axes.
+  const Eigen::Isometry3d X_WF = robot_.X_WF(frame_);
+  const Eigen::Vector3d position_error = X_WF.translation() - X_WT_.translation();
+  const Eigen::AngleAxisd rotation_error(X_WF.linear() * X_WT_.linear().transpose());
+  const Eigen::Vector3d orientation_error = rotation_error.angle() * rotation_error.axis();
+  // MuJoCo's impedance depends on the size of the violation of each block.
+  const double d_position = parameters_.impedance(position_error.norm());
+  const double d_orientation = parameters_.impedance(orientation_error.norm());
+  const double k = parameters_.stiffness();
+  const double b = parameters_.damping();
+
+  btMultiBody& body = *m_bodyA;
+  const btScalar* qdot = body.getVelocityVector();
+  const btVector3 p_WF = to_bullet(Eigen::Vector3d(X_WF.translation()));
+  const btVector3 zero(0, 0, 0);
+  for (int row = 0; row < 6; ++row) {
+    const int axis = row % 3;
+    const btVector3 direction(axis == 0, axis == 1, axis == 2);
+    const bool angular = row >= 3;
+    btScalar* jacobian = jacobianA(row);
+    body.fillConstraintJacobianMultiDof(m_linkA, p_WF, angular ? direction : zero,
+                                        angular ? zero : direction, jacobian, scratch_r_,
+                                        scratch_v_, scratch_m_);
+    double v = 0.0;  // row velocity at the start of the substep
+    for (int i = 0; i < m_jacSizeA; ++i) v += jacobian[i] * qdot[i];
+    const double r = angular ? orientation_error(axis) : position_error(axis);
+    const double d = angular ? d_orientation : d_position;
+    const double a_ref = -b * v - k * d * r;
+    target_velocity_[row] = v + dt_s * a_ref;
+    impedance_[row] = d;
+  }
+}
+
+void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
+                                              btMultiBodyJacobianData& data,
+                                              const btContactSolverInfo& info) {
+  if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+  const btVector3 zero(0, 0, 0);
+  for (int row = 0; row < 6; ++row) {
+    btMultiBodySolverConstraint& solver_row = rows.expandNonInitializing();
+    const double v_now =
+        fillMultiBodyConstraint(solver_row, data, jacobianA(row), jacobianB(row), zero, zero, zero,
+                                zero, 0.0, info, -SIMD_INFINITY, SIMD_INFINITY);
+    solver_row.m_orgConstraint = this;
+    solver_row.m_orgDofIndex = row;
+    const double d = impedance_[row];
+    const double regulariser = (1.0 - d) / d * row_inverse_mass(solver_row);
+    pose_soft_row(solver_row, target_velocity_[row], v_now, regulariser);
+  }
+}
+
+}  // namespace nsr::sim

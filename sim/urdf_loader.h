@@ -1,0 +1,57 @@
+#pragma once
+// A general URDF loader: urdfdom description -> btMultiBody with colliders, limits and frames.
+//
+// - revolute, continuous and prismatic joints become Bullet links; fixed joints (and joints
+//   listed in `locked_joints`) merge the child into its parent body, whose mass, centre of mass
+//   and inertia are combined; every URDF link stays available as a named frame;
+// - inertias come from the URDF (full tensor, diagonalised), never from the collision shapes;
+// - joint limits become btMultiBodyJointLimitConstraint; damping is recorded in JointInfo;
+// - mesh, box, cylinder and sphere geometry with origins and scale; meshes are collided as
+//   convex hulls; mesh paths are relative to the URDF or package://NAME/...;
+// - parent-child bodies never collide, nor do the named pairs of `excluded_collision_pairs`.
+
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "sim/physics_world.h"
+#include "sim/robot_model.h"
+
+namespace nsr::sim {
+
+class MeshLibrary;
+
+// How to load a URDF.
+struct UrdfLoadOptions {
+  // Pose of the root link in world; the root is fixed there.
+  Eigen::Isometry3d X_WRoot = Eigen::Isometry3d::Identity();
+  // Moving joints held at a position: they are turned into fixed joints at that value.
+  std::map<std::string, double> locked_joints;
+  // Rotor inertia (armature, kg m^2) added about a revolute joint's axis to its child body, as
+  // MuJoCo's joint armature (approximated: Bullet has none; see docs/physics.md).
+  std::map<std::string, double> joint_armature;
+  // Pairs of link names that never collide (besides parent-child pairs, which never do).
+  std::vector<std::pair<std::string, std::string>> excluded_collision_pairs;
+  // Whether non-adjacent bodies of the robot collide with each other.
+  bool self_collision = true;
+  // Surface of every collider, unless `link_surfaces` names its link.
+  SurfaceProperties default_surface;
+  std::map<std::string, SurfaceProperties> link_surfaces;
+  // package://NAME/... resolves to package_directories[NAME]/...; unknown packages resolve to
+  // the folder above the URDF's folder (so package://x/meshes/a.obj finds <repo>/meshes/a.obj).
+  std::map<std::string, std::string> package_directories;
+  // Collision margin of every convex shape (m); MuJoCo's geom margin is 0.001.
+  double collision_margin_m = 0.001;
+};
+
+// Loads `urdf_path` into `world`. Throws std::runtime_error whose message names the file and the
+// offending element: missing file, malformed XML, unknown joint type, missing mesh, mesh without
+// triangles, non-positive mass, invalid inertia, moving link without mass.
+std::unique_ptr<RobotModel> load_urdf(const std::string& urdf_path, PhysicsWorld& world,
+                                      MeshLibrary& meshes, const UrdfLoadOptions& options = {});
+
+}  // namespace nsr::sim
