@@ -456,7 +456,11 @@
     <origin xyz="0 0.015425 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="0.05" effort="60" velocity="0.05"/>
-    <dynamics damping="1000"/>
+    <!-- Damping 100 (the official value). The MJCF's 1000 goes with its 104 kg effective
+         finger inertia (mass 4 + armature 100); on this 0.08 kg finger it would make the
+         kp 30000 servo a slow first-order lag (tau 33 ms), while 100 keeps it near critical
+         damping and closes the fingers within an env step, as the benchmark's do. -->
+    <dynamics damping="100"/>
   </joint>
 
   <link name="l_gripper_finger_link">
@@ -481,7 +485,11 @@
     <origin xyz="0 -0.015425 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
     <limit lower="0" upper="0.05" effort="60" velocity="0.05"/>
-    <dynamics damping="1000"/>
+    <!-- Damping 100 (the official value). The MJCF's 1000 goes with its 104 kg effective
+         finger inertia (mass 4 + armature 100); on this 0.08 kg finger it would make the
+         kp 30000 servo a slow first-order lag (tau 33 ms), while 100 keeps it near critical
+         damping and closes the fingers within an env step, as the benchmark's do. -->
+    <dynamics damping="100"/>
   </joint>
 
 </robot>

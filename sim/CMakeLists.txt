@@ -2,6 +2,7 @@
 add_library(nsr_sim
   collision_filter.cpp
   fetch_robot.cpp
+  joint_damping_forces.cpp
   joint_spring_damper_constraint.cpp
   mesh_library.cpp
   physics_world.cpp
@@ -12,7 +13,9 @@ add_library(nsr_sim
 )
 target_include_directories(nsr_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(nsr_sim PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
+# TinyXML (libtinyxml-dev, urdfdom's own XML parser) reports where malformed XML breaks.
+find_library(TINYXML_LIBRARY tinyxml REQUIRED)
 target_link_libraries(nsr_sim
   PUBLIC PkgConfig::BULLET Eigen3::Eigen
-  PRIVATE ${urdfdom_LIBRARIES} assimp::assimp)
+  PRIVATE ${urdfdom_LIBRARIES} assimp::assimp ${TINYXML_LIBRARY})
 target_include_directories(nsr_sim PRIVATE ${urdfdom_INCLUDE_DIRS})

@@ -1,5 +1,7 @@
 #include "sim/collision_filter.h"
 
+#include <iterator>
+
 #include <BulletCollision/CollisionDispatch/btCollisionObject.h>
 
 namespace nsr::sim {
@@ -13,6 +15,11 @@ std::pair<const void*, const void*> ordered(const void* a, const void* b) {
 
 void CollisionFilter::exclude(const btCollisionObject* a, const btCollisionObject* b) {
   excluded_.insert(ordered(a, b));
+}
+
+void CollisionFilter::forget(const btCollisionObject* object) {
+  for (auto it = excluded_.begin(); it != excluded_.end();)
+    it = (it->first == object || it->second == object) ? excluded_.erase(it) : std::next(it);
 }
 
 bool CollisionFilter::is_excluded(const btCollisionObject* a, const btCollisionObject* b) const {

@@ -16,6 +16,8 @@ class CollisionFilter : public btOverlapFilterCallback {
  public:
   // The pair (a, b) never collides (order does not matter).
   void exclude(const btCollisionObject* a, const btCollisionObject* b);
+  // Drops every exclusion involving `object`.
+  void forget(const btCollisionObject* object);
   // Whether the pair was excluded.
   bool is_excluded(const btCollisionObject* a, const btCollisionObject* b) const;
   // Bullet's callback: group/mask test, then the exclusions.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "sim/joint_damping_forces.h"
 #include "sim/joint_spring_damper_constraint.h"
 #include "sim/mesh_library.h"
 #include "sim/physics_world.h"
@@ -61,15 +62,15 @@ Eigen::Quaterniond FetchRobot::gripper_down_orientation() {
 
 FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
     : world_(world), options_(options) {
-  MeshLibrary meshes;
-  model_ = load_urdf(options_.urdf_path, world_, meshes, fetch_load_options(options_));
+  model_ = load_urdf(options_.urdf_path, world_, MeshLibrary::shared(), fetch_load_options(options_));
   for (int i = 0; i < 7; ++i) arm_joint_indices_[i] = model_->joint_index(kFetchArmJointNames[i]);
   finger_joint_indices_ = {model_->joint_index("r_gripper_finger_joint"),
                            model_->joint_index("l_gripper_finger_joint")};
   gripper_frame_ = model_->frame_index("gripper_link");
   grip_frame_ = model_->frame_index("grip");
 
-  // Arm: implicit joint damping from the URDF, plus forearm_roll's spring.
+  // Arm: joint damping from the URDF plus forearm_roll's spring, explicit (the armature makes it
+  // stable; see JointDampingForces).
   std::vector<JointDrive> arm;
   for (int joint : arm_joint_indices_) {
     JointDrive drive;
@@ -78,8 +79,7 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
     if (model_->joints()[joint].name == "forearm_roll_joint") drive.stiffness = kForearmRollStiffness;
     arm.push_back(drive);
   }
-  arm_drive_ = std::make_unique<JointSpringDamperConstraint>(*model_, arm);
-  world_.add_multibody_constraint(arm_drive_.get());
+  arm_damping_ = std::make_unique<JointDampingForces>(*model_, arm);
 
   // Fingers: MuJoCo position actuators (kp 30000) with the joints' damping, solved implicitly.
   std::vector<JointDrive> fingers;
@@ -102,10 +102,9 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
 FetchRobot::~FetchRobot() {
   world_.remove_multibody_constraint(weld_.get());
   world_.remove_multibody_constraint(finger_drive_.get());
-  world_.remove_multibody_constraint(arm_drive_.get());
   weld_.reset();
   finger_drive_.reset();
-  arm_drive_.reset();
+  arm_damping_.reset();
   model_.reset();
 }
 

@@ -16,6 +16,7 @@ namespace nsr::sim {
 class PhysicsWorld;
 class SoftWeldConstraint;
 class JointSpringDamperConstraint;
+class JointDampingForces;
 
 // ---------------------------------------------------------------------------------------------
 // Options
@@ -107,7 +108,7 @@ class FetchRobot {
   FetchRobotOptions options_;
   std::unique_ptr<RobotModel> model_;
   std::unique_ptr<SoftWeldConstraint> weld_;
-  std::unique_ptr<JointSpringDamperConstraint> arm_drive_;
+  std::unique_ptr<JointDampingForces> arm_damping_;
   std::unique_ptr<JointSpringDamperConstraint> finger_drive_;
   std::array<int, 7> arm_joint_indices_{};  // indices into model_->joints()
   std::array<int, 2> finger_joint_indices_{};  // (r, l)

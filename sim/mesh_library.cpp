@@ -35,7 +35,18 @@ void append_node_meshes(const aiScene& scene, const aiNode& node, const aiMatrix
 
 }  // namespace
 
+MeshLibrary& MeshLibrary::shared() {
+  static MeshLibrary library;
+  return library;
+}
+
+int MeshLibrary::size() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return static_cast<int>(meshes_.size());
+}
+
 std::shared_ptr<const TriangleMesh> MeshLibrary::load(const std::string& path) {
+  std::lock_guard<std::mutex> lock(mutex_);
   if (auto found = meshes_.find(path); found != meshes_.end()) return found->second;
   if (!std::filesystem::is_regular_file(path))
     throw std::runtime_error("mesh file not found: " + path);

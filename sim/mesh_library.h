@@ -4,6 +4,7 @@
 #include <array>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -20,17 +21,21 @@ struct TriangleMesh {
   Eigen::Vector3d bounding_box_max = Eigen::Vector3d::Zero();
 };
 
-// Loads meshes (OBJ, STL, PLY, ... anything assimp reads) and keeps them by path.
+// Loads meshes (OBJ, STL, PLY, ... anything assimp reads) and keeps them by path. Thread-safe.
 class MeshLibrary {
  public:
+  // The process-wide library: each file is read once however many robots are built.
+  static MeshLibrary& shared();
+
   // Returns the mesh at `path`, loading it on first use. Throws std::runtime_error naming the
   // file if it is missing, unreadable, or has no triangles.
   std::shared_ptr<const TriangleMesh> load(const std::string& path);
 
   // Number of distinct meshes loaded so far.
-  int size() const { return static_cast<int>(meshes_.size()); }
+  int size() const;
 
  private:
+  mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<const TriangleMesh>> meshes_;
 };
 

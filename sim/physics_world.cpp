@@ -73,6 +73,7 @@ PhysicsWorld::PhysicsWorld(const WorldSettings& settings)
   world.getPairCache()->setOverlapFilterCallback(&parts_->filter);
   btContactSolverInfo& info = world.getSolverInfo();
   info.m_numIterations = settings_.solver_iterations;
+  info.m_leastSquaresResidualThreshold = settings_.solver_residual_threshold;
   info.m_erp = settings_.contact_erp;
   info.m_erp2 = settings_.contact_erp;
   info.m_splitImpulse = false;  // not implemented for multibodies: keep one rule for all
@@ -179,6 +180,23 @@ void PhysicsWorld::set_body_pose(BodyHandle body, const Eigen::Isometry3d& X_WB)
 
 void PhysicsWorld::exclude_collision_pair(const btCollisionObject* a, const btCollisionObject* b) {
   parts_->filter.exclude(a, b);
+  // Bullet applies the filter only when a pair first overlaps; drop one recorded before.
+  btBroadphaseProxy* proxy_a = const_cast<btCollisionObject*>(a)->getBroadphaseHandle();
+  btBroadphaseProxy* proxy_b = const_cast<btCollisionObject*>(b)->getBroadphaseHandle();
+  if (proxy_a != nullptr && proxy_b != nullptr)
+    parts_->world.getPairCache()->removeOverlappingPair(proxy_a, proxy_b, &parts_->dispatcher);
+}
+
+void PhysicsWorld::forget_collision_object(const btCollisionObject* object) {
+  parts_->filter.forget(object);
+}
+
+void PhysicsWorld::clear_contact_caches() {
+  btCollisionObjectArray& objects = parts_->world.getCollisionObjectArray();
+  btOverlappingPairCache* pairs = parts_->world.getPairCache();
+  for (int i = 0; i < objects.size(); ++i)
+    if (objects[i]->getBroadphaseHandle() != nullptr)
+      pairs->cleanProxyFromPairs(objects[i]->getBroadphaseHandle(), &parts_->dispatcher);
 }
 
 int PhysicsWorld::contact_point_count() const {

@@ -28,9 +28,12 @@ struct BulletWorldParts;
 struct WorldSettings {
   Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};  // m/s^2
   double timestep_s = 0.002;                   // one physics substep
-  // Sequential-impulse iterations per substep. Enough for the weld, the finger servos and a
-  // 2 kg cube squeezed between the fingers to converge (docs/physics.md).
-  int solver_iterations = 30;
+  // Sequential-impulse iterations per substep (docs/physics.md). The solver may stop earlier
+  // once the squared impulse changes of an iteration sum to less than
+  // `solver_residual_threshold` (0: never; the stiff weld rows rarely get there, so it only
+  // costs time).
+  int solver_iterations = 20;
+  double solver_residual_threshold = 0.0;
   // Contact error reduction (fraction of penetration removed per substep).
   double contact_erp = 0.2;
   // Penetration allowed before contacts push back (m).
@@ -90,8 +93,14 @@ class PhysicsWorld {
   void set_body_pose(BodyHandle body, const Eigen::Isometry3d& X_WB);
 
   // ------------------------------------------------------------------ collision filtering
-  // Never generate contacts between these two collision objects.
+  // Never generate contacts between these two collision objects (also drops a pair the
+  // broadphase already holds).
   void exclude_collision_pair(const btCollisionObject* a, const btCollisionObject* b);
+  // Removes every exclusion involving `object` (call before destroying it).
+  void forget_collision_object(const btCollisionObject* object);
+  // Forgets every cached contact (and its warm-start impulses), so that what follows a reset
+  // does not depend on what came before it.
+  void clear_contact_caches();
   // Number of contact points found in the last substep (for benchmarks).
   int contact_point_count() const;
 

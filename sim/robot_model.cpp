@@ -35,6 +35,7 @@ RobotModel::~RobotModel() {
     delete constraint;
   }
   for (btMultiBodyLinkCollider* collider : colliders_) {
+    world_.forget_collision_object(collider);
     bullet.removeCollisionObject(collider);
     delete collider;
   }
@@ -123,9 +124,48 @@ void RobotModel::set_joint_velocity(int joint, double qdot) {
   multibody_->setJointVel(joints_[joint].bullet_link, qdot);
 }
 
+JointState RobotModel::joint_state() const {
+  JointState state;
+  for (int j = 0; j < static_cast<int>(joints_.size()); ++j) {
+    state.positions.push_back(joint_position(j));
+    state.velocities.push_back(joint_velocity(j));
+  }
+  return state;
+}
+
+void RobotModel::set_joint_state(const JointState& state) {
+  if (state.positions.size() != joints_.size() || state.velocities.size() != joints_.size())
+    throw std::invalid_argument("robot '" + name_ + "': joint state has the wrong size");
+  for (int j = 0; j < static_cast<int>(joints_.size()); ++j) {
+    set_joint_position(j, state.positions[j]);
+    set_joint_velocity(j, state.velocities[j]);
+  }
+  update_kinematics();
+}
+
 void RobotModel::update_kinematics() {
   multibody_->forwardKinematics(world_to_local_, local_origin_);
   multibody_->updateCollisionObjectWorldTransforms(world_to_local_, local_origin_);
+}
+
+void RobotModel::project_joint_limits() {
+  for (const JointInfo& joint : joints_) {
+    if (!joint.has_limits) continue;
+    const double q = multibody_->getJointPos(joint.bullet_link);
+    const double qdot = multibody_->getJointVel(joint.bullet_link);
+    if (q < joint.lower) {
+      multibody_->setJointPos(joint.bullet_link, joint.lower);
+      if (qdot < 0) multibody_->setJointVel(joint.bullet_link, 0.0);
+    } else if (q > joint.upper) {
+      multibody_->setJointPos(joint.bullet_link, joint.upper);
+      if (qdot > 0) multibody_->setJointVel(joint.bullet_link, 0.0);
+    }
+  }
+}
+
+void RobotModel::after_substep() {
+  project_joint_limits();
+  update_kinematics();
 }
 
 // ---------------------------------------------------------------------------------------------

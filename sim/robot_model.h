@@ -69,6 +69,12 @@ struct VisualInfo {
   Eigen::Vector4d rgba{0.8, 0.8, 0.8, 1.0};
 };
 
+// Positions and velocities of every moving joint (joints() order), for saving and restoring.
+struct JointState {
+  std::vector<double> positions;
+  std::vector<double> velocities;
+};
+
 // ---------------------------------------------------------------------------------------------
 // RobotModel
 // ---------------------------------------------------------------------------------------------
@@ -100,11 +106,19 @@ class RobotModel : public PhysicsWorld::SubstepListener {
   // Sets a joint position / velocity. Call update_kinematics() after a batch of changes.
   void set_joint_position(int joint, double q);
   void set_joint_velocity(int joint, double qdot);
+  // The whole joint state, and restoring it (then the kinematics are updated).
+  JointState joint_state() const;
+  void set_joint_state(const JointState& state);
   // Recomputes link and collider poses from the joint positions. The world's substeps do it
   // themselves (after_substep); call it after setting joint positions by hand.
   void update_kinematics();
-  // SubstepListener: keeps the link poses current after each substep.
-  void after_substep() override { update_kinematics(); }
+  // SubstepListener: projects the joints into their limits and keeps the link poses current.
+  void after_substep() override;
+  // Puts every limited joint back inside its limits and stops its velocity into the limit.
+  // Bullet's limit rows are iterative: a finger pressed onto the table and dragged sideways can
+  // out-pull them by kilonewtons before the solver converges; the projection makes the limits
+  // hold as a converged solve would (docs/physics.md).
+  void project_joint_limits();
 
   // ------------------------------------------------------------------ kinematics
   // Pose of a frame in world.

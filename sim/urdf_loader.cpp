@@ -14,10 +14,11 @@
 #include <BulletCollision/CollisionShapes/btSphereShape.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include "sim/joint_limit_constraint.h"
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "sim/bullet_conversions.h"
@@ -134,6 +135,14 @@ urdf::ModelInterfaceSharedPtr Loader::parse() const {
   if (!file) throw std::runtime_error(path_ + ": cannot open URDF file");
   std::stringstream text;
   text << file.rdbuf();
+
+  // urdfdom drops the XML parser's position; parse once ourselves to report it.
+  TiXmlDocument document;
+  document.Parse(text.str().c_str());
+  if (document.Error())
+    throw std::runtime_error(path_ + ": line " + std::to_string(document.ErrorRow()) + ", column " +
+                             std::to_string(document.ErrorCol()) +
+                             ": malformed XML: " + document.ErrorDesc());
 
   CapturedParserLog log;
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
@@ -476,7 +485,7 @@ std::unique_ptr<RobotModel> Loader::load() {
         if (info.lower > info.upper)
           fail("joint '" + joint.name + "'", "lower limit above upper limit");
         model->add_constraint(
-            new btMultiBodyJointLimitConstraint(multibody, link, info.lower, info.upper));
+            new JointLimitConstraint(multibody, link, info.lower, info.upper));
       }
     }
 

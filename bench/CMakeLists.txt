@@ -1,0 +1,7 @@
+# bench/: Google Benchmark programs. env_step_bench measures the cost of one env step (20
+# physics substeps with the weld and finger servos). Each program is added once its source
+# exists.
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/env_step_bench.cpp")
+  add_executable(env_step_bench env_step_bench.cpp)
+  target_link_libraries(env_step_bench PRIVATE nsr_sim benchmark::benchmark)
+endif()

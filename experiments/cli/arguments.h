@@ -1,0 +1,47 @@
+#pragma once
+// Shared argument handling of the nsr commands: the usage-error type, strict number parsing
+// of option values, and resolution of the --urdf option.
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace nsr::cli {
+
+// ---------------------------------------------------------------------------------------------
+// Errors
+// ---------------------------------------------------------------------------------------------
+
+// A malformed command line (bad option value); reported as one line with exit code 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Exit code of a usage error (unknown command, unknown or malformed option).
+inline constexpr int kUsageExitCode = 2;
+// Exit code of a failure while running a command (an exception from the library).
+inline constexpr int kFailureExitCode = 1;
+
+// ---------------------------------------------------------------------------------------------
+// Option values
+// ---------------------------------------------------------------------------------------------
+
+// Parses one finite number (surrounding blanks allowed); throws UsageError naming `flag`.
+double parse_number(std::string_view flag, std::string_view text);
+
+// Parses exactly `count` comma-separated finite numbers; throws UsageError naming `flag`, e.g.
+// "--joints: expected 7 comma-separated numbers, got 3".
+std::vector<double> parse_number_list(std::string_view flag, std::string_view text,
+                                      std::size_t count);
+
+// Parses an integer in [min_value, max_value]; throws UsageError naming `flag`.
+int parse_integer(std::string_view flag, std::string_view text, int min_value, int max_value);
+
+// The URDF a command loads: `flag_value`, or the project's robots/fetch.urdf when empty.
+// Throws std::runtime_error naming the file when it is not a readable regular file.
+std::string resolve_urdf_path(const std::string& flag_value);
+
+}  // namespace nsr::cli

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages nsr-bullet needs to build and test, and only those that are
+# missing (apt-get update runs only when something is). Runs as root, or through sudo.
+set -euo pipefail
+
+# ---------------------------------------------------------------------------------------------
+# The packages
+# ---------------------------------------------------------------------------------------------
+packages=(
+  build-essential   # C++20 compiler and make
+  cmake
+  pkg-config
+  git
+  libbullet-dev     # Bullet physics (the double-precision bullet-float64 libraries)
+  libeigen3-dev
+  liburdfdom-dev    # URDF parsing
+  libtinyxml-dev    # the XML parser under urdfdom (error positions)
+  libassimp-dev     # mesh loading
+  libyaml-cpp-dev
+  libcli11-dev      # the nsr command line
+  libgtest-dev
+  libgmock-dev
+  libbenchmark-dev
+  python3
+)
+
+# ---------------------------------------------------------------------------------------------
+# What is missing
+# ---------------------------------------------------------------------------------------------
+missing=()
+for package in "${packages[@]}"; do
+  status="$(dpkg-query -W -f='${Status}' "${package}" 2>/dev/null || true)"
+  if [[ "${status}" != "install ok installed" ]]; then
+    missing+=("${package}")
+  fi
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "install_dependencies: all ${#packages[@]} packages are installed, nothing to do"
+  exit 0
+fi
+
+# ---------------------------------------------------------------------------------------------
+# Install
+# ---------------------------------------------------------------------------------------------
+echo "install_dependencies: missing: ${missing[*]}"
+if [[ "$(id -u)" -eq 0 ]]; then
+  as_root=()
+elif command -v sudo >/dev/null 2>&1; then
+  as_root=(sudo)
+else
+  echo "install_dependencies: error: not root and sudo is not available; install as root:" >&2
+  echo "  apt-get update && apt-get install -y ${missing[*]}" >&2
+  exit 1
+fi
+
+"${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update
+"${as_root[@]}" env DEBIAN_FRONTEND=noninteractive \
+  apt-get install -y --no-install-recommends "${missing[@]}"
+echo "install_dependencies: installed: ${missing[*]}"

@@ -1,0 +1,15 @@
+<?xml version="1.0"?>
+<!-- Broken on purpose: joint "wrist_screw" has a type URDF does not know ("screw"). -->
+<robot name="screw_joint_type">
+  <link name="base_link"/>
+  <joint name="wrist_screw" type="screw">
+    <parent link="base_link"/>
+    <child link="hand"/>
+  </joint>
+  <link name="hand">
+    <inertial>
+      <mass value="1"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/>
+    </inertial>
+  </link>
+</robot>

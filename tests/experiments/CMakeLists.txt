@@ -1,0 +1,3 @@
+# tests/experiments/: the nsr command line, run in-process through nsr_cli.
+nsr_add_test(cli_test cli_test.cpp)
+target_link_libraries(cli_test PRIVATE nsr_cli)

@@ -1,0 +1,20 @@
+# tests/sim/: the suites of the sim library (URDF loader, mesh library, Fetch robot).
+# Fixtures live in tests/data/; the tests find them through NSR_TEST_DATA_DIR (and the project's
+# own meshes through NSR_PROJECT_DIR), so they pass from any working directory.
+
+# nsr_add_sim_test(name source): a suite linked to nsr_sim and GoogleMock, with the data paths.
+function(nsr_add_sim_test name source)
+  nsr_add_test(${name} ${source})
+  target_link_libraries(${name} PRIVATE nsr_sim GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    NSR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+    NSR_PROJECT_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+nsr_add_sim_test(urdf_loader_test urdf_loader_test.cpp)
+nsr_add_sim_test(mesh_library_test mesh_library_test.cpp)
+
+# The Fetch robot suite (written alongside sim/fetch_robot*), once it exists.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fetch_robot_test.cpp)
+  nsr_add_sim_test(fetch_robot_test fetch_robot_test.cpp)
+endif()
