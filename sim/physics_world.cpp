@@ -76,6 +76,10 @@ PhysicsWorld::PhysicsWorld(const WorldSettings& settings)
   info.m_leastSquaresResidualThreshold = settings_.solver_residual_threshold;
   info.m_erp = settings_.contact_erp;
   info.m_erp2 = settings_.contact_erp;
+  if (settings_.warm_start_robot_constraints) {
+    info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+    info.m_articulatedWarmstartingFactor = 1.0;
+  }
   info.m_splitImpulse = false;  // not implemented for multibodies: keep one rule for all
   info.m_linearSlop = settings_.linear_slop_m;
   info.m_globalCfm = 0.0;

@@ -32,8 +32,11 @@ struct WorldSettings {
   // once the squared impulse changes of an iteration sum to less than
   // `solver_residual_threshold` (0: never; the stiff weld rows rarely get there, so it only
   // costs time).
-  int solver_iterations = 20;
+  int solver_iterations = 10;
   double solver_residual_threshold = 0.0;
+  // Start the robot's constraint rows (weld, servos, limits) from the previous substep's
+  // impulses: they change little from one substep to the next, so fewer iterations are needed.
+  bool warm_start_robot_constraints = true;
   // Contact error reduction (fraction of penetration removed per substep).
   double contact_erp = 0.2;
   // Penetration allowed before contacts push back (m).

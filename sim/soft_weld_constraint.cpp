@@ -1,5 +1,7 @@
 #include "sim/soft_weld_constraint.h"
 
+#include <cmath>
+
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 
 #include "sim/bullet_conversions.h"
@@ -41,9 +43,9 @@ void SoftWeldConstraint::before_substep(double dt_s) {
   const Eigen::Vector3d position_error = X_WF.translation() - X_WT_.translation();
   const Eigen::AngleAxisd rotation_error(X_WF.linear() * X_WT_.linear().transpose());
   const Eigen::Vector3d orientation_error = rotation_error.angle() * rotation_error.axis();
-  // MuJoCo's impedance depends on the size of the violation of each block.
-  const double d_position = parameters_.impedance(position_error.norm());
-  const double d_orientation = parameters_.impedance(orientation_error.norm());
+  // MuJoCo's impedance of an equality constraint depends on the norm of its whole violation.
+  const double d = parameters_.impedance(
+      std::sqrt(position_error.squaredNorm() + orientation_error.squaredNorm()));
   const double k = parameters_.stiffness();
   const double b = parameters_.damping();
 
@@ -62,7 +64,6 @@ void SoftWeldConstraint::before_substep(double dt_s) {
     double v = 0.0;  // row velocity at the start of the substep
     for (int i = 0; i < m_jacSizeA; ++i) v += jacobian[i] * qdot[i];
     const double r = angular ? orientation_error(axis) : position_error(axis);
-    const double d = angular ? d_orientation : d_position;
     const double a_ref = -b * v - k * d * r;
     target_velocity_[row] = v + dt_s * a_ref;
     impedance_[row] = d;
@@ -74,6 +75,7 @@ void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
                                               const btContactSolverInfo& info) {
   if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
   const btVector3 zero(0, 0, 0);
+  const bool calibrate = inverse_weight_[0] <= 0;
   for (int row = 0; row < 6; ++row) {
     btMultiBodySolverConstraint& solver_row = rows.expandNonInitializing();
     const double v_now =
@@ -82,7 +84,8 @@ void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
     solver_row.m_orgConstraint = this;
     solver_row.m_orgDofIndex = row;
     const double d = impedance_[row];
-    const double regulariser = (1.0 - d) / d * row_inverse_mass(solver_row);
+    if (calibrate) inverse_weight_[row / 3] += row_inverse_mass(solver_row) / 3.0;
+    const double regulariser = (1.0 - d) / d * inverse_weight_[row / 3];
     pose_soft_row(solver_row, target_velocity_[row], v_now, regulariser);
   }
 }

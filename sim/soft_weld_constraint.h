@@ -15,6 +15,12 @@ namespace nsr::sim {
 class RobotModel;
 
 // Weld of frame F of a robot to the target pose X_WT; the target can move every step.
+//
+// As in MuJoCo, each row's regulariser is R = (1 - d) / d * w, with w the body's mean inverse
+// weight (translational for rows 0-2, rotational for rows 3-5) taken once, in the configuration
+// of the first substep (MuJoCo: body_invweight0 at qpos0), not the current A_ii. This matters
+// at the edge of the workspace, where the current A_ii would let the arm stretch 2 cm further
+// than MuJoCo's (x = 1.56 instead of 1.54 for a full +x action).
 class SoftWeldConstraint : public btMultiBodyConstraint, public PhysicsWorld::SubstepListener {
  public:
   // `robot` and its world must outlive the constraint, which registers itself with the world.
@@ -45,6 +51,7 @@ class SoftWeldConstraint : public btMultiBodyConstraint, public PhysicsWorld::Su
   Eigen::Isometry3d X_WT_ = Eigen::Isometry3d::Identity();
   std::array<double, 6> target_velocity_{};  // per row: J v + dt a_ref
   std::array<double, 6> impedance_{};        // per row: d
+  std::array<double, 2> inverse_weight_{};   // MuJoCo's invweight0 (translation, rotation)
   btAlignedObjectArray<btScalar> scratch_r_;
   btAlignedObjectArray<btVector3> scratch_v_;
   btAlignedObjectArray<btMatrix3x3> scratch_m_;
