@@ -5,9 +5,9 @@
 //
 //   ./build/bench/env_step_bench            (or --benchmark_filter=EnvStep)
 
-#include <random>
-
 #include <benchmark/benchmark.h>
+
+#include <random>
 
 #include "sim/fetch_robot.h"
 #include "sim/physics_world.h"
@@ -75,13 +75,11 @@ void BM_PhysicsSubstep(benchmark::State& state) {
     if (substep % FetchRobot::kSubstepsPerEnvStep == 0) scene.robot.set_action(random_action(rng));
     scene.world.step(1);
     contacts += scene.world.contact_point_count();
-    if (substep % FetchRobot::kSubstepsPerEnvStep == FetchRobot::kSubstepsPerEnvStep - 1)
-      scene.robot.after_env_step();
     ++substep;
   }
   state.counters["substeps_per_s"] = benchmark::Counter(substep, benchmark::Counter::kIsRate);
-  state.counters["us_per_substep"] = benchmark::Counter(
-      substep * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["us_per_substep"] =
+      benchmark::Counter(substep * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["contacts_per_substep"] = double(contacts) / double(substep);
 }
 BENCHMARK(BM_PhysicsSubstep)->Unit(benchmark::kMicrosecond)->MinTime(2.0);

@@ -1,9 +1,10 @@
 #pragma once
 // Conversions between Eigen (the project's math types) and Bullet's LinearMath types.
 
+#include <LinearMath/btTransform.h>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <LinearMath/btTransform.h>
 
 namespace nsr::sim {
 
@@ -39,7 +40,8 @@ inline Eigen::Matrix3d to_eigen(const btMatrix3x3& R) {
 
 // Eigen rigid transform -> Bullet transform.
 inline btTransform to_bullet(const Eigen::Isometry3d& X) {
-  return btTransform(to_bullet(Eigen::Matrix3d(X.linear())), to_bullet(Eigen::Vector3d(X.translation())));
+  return btTransform(to_bullet(Eigen::Matrix3d(X.linear())),
+                     to_bullet(Eigen::Vector3d(X.translation())));
 }
 
 // Bullet transform -> Eigen rigid transform.

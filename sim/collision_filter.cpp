@@ -1,8 +1,8 @@
 #include "sim/collision_filter.h"
 
-#include <iterator>
-
 #include <BulletCollision/CollisionDispatch/btCollisionObject.h>
+
+#include <iterator>
 
 namespace nsr::sim {
 namespace {

@@ -2,10 +2,10 @@
 // Broadphase filter of the world: Bullet's group/mask test plus explicit pairs that never collide
 // (parent-child links, and the named pairs of a robot description).
 
+#include <BulletCollision/BroadphaseCollision/btOverlappingPairCache.h>
+
 #include <set>
 #include <utility>
-
-#include <BulletCollision/BroadphaseCollision/btOverlappingPairCache.h>
 
 class btCollisionObject;
 

@@ -32,11 +32,21 @@ UrdfLoadOptions fetch_load_options(const FetchRobotOptions& options) {
   load.X_WRoot = Eigen::Isometry3d::Identity();
   load.X_WRoot.translation() = options.p_WBase;
   load.locked_joints["torso_lift_joint"] = options.torso_position_m;
+  if (options.block_gripper) {
+    // Blocked fingers are welded shut (the spec's alternative to resetting them after each
+    // step): no finger dofs, servos or limit rows to solve.
+    load.locked_joints["r_gripper_finger_joint"] = 0.0;
+    load.locked_joints["l_gripper_finger_joint"] = 0.0;
+  }
   for (const char* joint : kFetchArmJointNames) load.joint_armature[joint] = kArmArmature;
   load.joint_armature["forearm_roll_joint"] = kForearmRollArmature;
   load.excluded_collision_pairs = {{"r_gripper_finger_link", "l_gripper_finger_link"},
                                    {"torso_lift_link", "torso_fixed_link"},
                                    {"torso_lift_link", "shoulder_pan_link"}};
+  if (!options.arm_self_collision)
+    for (std::size_t i = 0; i < kFetchArmLinkNames.size(); ++i)
+      for (std::size_t j = i + 1; j < kFetchArmLinkNames.size(); ++j)
+        load.excluded_collision_pairs.emplace_back(kFetchArmLinkNames[i], kFetchArmLinkNames[j]);
   load.default_surface.sliding_friction = kRobotFriction;
   SurfaceProperties finger;
   finger.sliding_friction = kRobotFriction;
@@ -62,10 +72,12 @@ Eigen::Quaterniond FetchRobot::gripper_down_orientation() {
 
 FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
     : world_(world), options_(options) {
-  model_ = load_urdf(options_.urdf_path, world_, MeshLibrary::shared(), fetch_load_options(options_));
+  model_ =
+      load_urdf(options_.urdf_path, world_, MeshLibrary::shared(), fetch_load_options(options_));
   for (int i = 0; i < 7; ++i) arm_joint_indices_[i] = model_->joint_index(kFetchArmJointNames[i]);
-  finger_joint_indices_ = {model_->joint_index("r_gripper_finger_joint"),
-                           model_->joint_index("l_gripper_finger_joint")};
+  if (!options_.block_gripper)
+    finger_joint_indices_ = {model_->joint_index("r_gripper_finger_joint"),
+                             model_->joint_index("l_gripper_finger_joint")};
   gripper_frame_ = model_->frame_index("gripper_link");
   grip_frame_ = model_->frame_index("grip");
 
@@ -76,24 +88,27 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
     JointDrive drive;
     drive.joint = joint;
     drive.damping = model_->joints()[joint].damping;
-    if (model_->joints()[joint].name == "forearm_roll_joint") drive.stiffness = kForearmRollStiffness;
+    if (model_->joints()[joint].name == "forearm_roll_joint")
+      drive.stiffness = kForearmRollStiffness;
     arm.push_back(drive);
   }
   arm_damping_ = std::make_unique<JointDampingForces>(*model_, arm);
 
   // Fingers: MuJoCo position actuators (kp 30000) with the joints' damping, solved implicitly.
-  std::vector<JointDrive> fingers;
-  for (int joint : finger_joint_indices_) {
-    JointDrive drive;
-    drive.joint = joint;
-    drive.stiffness = kFingerStiffness_N_m;
-    drive.damping = model_->joints()[joint].damping;
-    drive.lower_limit = model_->joints()[joint].lower;
-    drive.upper_limit = model_->joints()[joint].upper;
-    fingers.push_back(drive);
+  if (!options_.block_gripper) {
+    std::vector<JointDrive> fingers;
+    for (int joint : finger_joint_indices_) {
+      JointDrive drive;
+      drive.joint = joint;
+      drive.stiffness = kFingerStiffness_N_m;
+      drive.damping = model_->joints()[joint].damping;
+      drive.lower_limit = model_->joints()[joint].lower;
+      drive.upper_limit = model_->joints()[joint].upper;
+      fingers.push_back(drive);
+    }
+    finger_drive_ = std::make_unique<JointSpringDamperConstraint>(*model_, fingers);
+    world_.add_multibody_constraint(finger_drive_.get());
   }
-  finger_drive_ = std::make_unique<JointSpringDamperConstraint>(*model_, fingers);
-  world_.add_multibody_constraint(finger_drive_.get());
 
   weld_ = std::make_unique<SoftWeldConstraint>(*model_, gripper_frame_, kWeldParameters);
   world_.add_multibody_constraint(weld_.get());
@@ -101,7 +116,7 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
 
 FetchRobot::~FetchRobot() {
   world_.remove_multibody_constraint(weld_.get());
-  world_.remove_multibody_constraint(finger_drive_.get());
+  if (finger_drive_) world_.remove_multibody_constraint(finger_drive_.get());
   weld_.reset();
   finger_drive_.reset();
   arm_damping_.reset();
@@ -136,11 +151,13 @@ Eigen::Vector3d FetchRobot::v_WGrip() const {
 }
 
 Eigen::Vector2d FetchRobot::finger_positions() const {
+  if (options_.block_gripper) return Eigen::Vector2d::Zero();
   return {model_->joint_position(finger_joint_indices_[0]),
           model_->joint_position(finger_joint_indices_[1])};
 }
 
 Eigen::Vector2d FetchRobot::finger_velocities() const {
+  if (options_.block_gripper) return Eigen::Vector2d::Zero();
   return {model_->joint_velocity(finger_joint_indices_[0]),
           model_->joint_velocity(finger_joint_indices_[1])};
 }
@@ -154,7 +171,8 @@ void FetchRobot::setup(double gripper_extra_height_m) {
   X_WT.linear() = gripper_down_orientation().toRotationMatrix();
   X_WT.translation() = p_WGrip() + Eigen::Vector3d(-0.498, 0.005, -0.431 + gripper_extra_height_m);
   weld_->set_target(X_WT);
-  for (int f = 0; f < 2; ++f) finger_drive_->drive(f).target_position = 0.0;
+  if (finger_drive_)
+    for (int f = 0; f < 2; ++f) finger_drive_->drive(f).target_position = 0.0;
   world_.step(10 * kSubstepsPerEnvStep);
 }
 
@@ -166,23 +184,16 @@ void FetchRobot::set_action(const Eigen::Vector4d& action) {
   X_WT.translation() = X_WGripper().translation() + kActionScale_m * a.head<3>();
   weld_->set_target(X_WT);
   // As MuJoCo: the control is clipped to [0, 0.2]; the joint limit [0, 0.05] stops the finger.
+  if (options_.block_gripper) return;
   for (int f = 0; f < 2; ++f) {
     const double q = model_->joint_position(finger_joint_indices_[f]);
-    finger_drive_->drive(f).target_position =
-        options_.block_gripper ? 0.0 : std::clamp(q + a[3], 0.0, kFingerControlMax_m);
+    finger_drive_->drive(f).target_position = std::clamp(q + a[3], 0.0, kFingerControlMax_m);
   }
-}
-
-void FetchRobot::after_env_step() {
-  if (!options_.block_gripper) return;
-  for (int joint : finger_joint_indices_) model_->set_joint_position(joint, 0.0);
-  model_->update_kinematics();
 }
 
 void FetchRobot::step(const Eigen::Vector4d& action) {
   set_action(action);
   world_.step(kSubstepsPerEnvStep);
-  after_env_step();
 }
 
 }  // namespace nsr::sim

@@ -2,12 +2,11 @@
 // The Fetch arm of the Gymnasium-Robotics benchmark, loaded from the project's own URDF into a
 // PhysicsWorld, with the benchmark's end-effector control (the mocap weld) and finger servos.
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <memory>
 #include <string>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "sim/robot_model.h"
 
@@ -30,9 +29,15 @@ struct FetchRobotOptions {
   Eigen::Vector3d p_WBase{0.6919, 0.7441, 0.0};
   // The torso lift is locked at this position (the benchmark holds it at 0).
   double torso_position_m = 0.0;
-  // Blocked gripper (Reach, Push, Slide): a[3] is ignored and the fingers are reset to 0 after
-  // every env step, as the benchmark's step callback does.
+  // Blocked gripper (Reach, Push, Slide): a[3] is ignored and the fingers are held shut at 0
+  // (welded to the gripper; the benchmark resets them to 0 after every step).
   bool block_gripper = false;
+
+  // Also model contacts between the arm's own links (MuJoCo does). Arm links still collide with
+  // the robot's body (base, torso, head), the table and objects either way. Over 10000 random
+  // env steps arm links never touch each other (tests/sim/fetch_robot_test.cpp checks it), yet
+  // testing their ~15 close pairs costs 40 % of a step, so by default they are not tested.
+  bool arm_self_collision = false;
 
   // Path of the project's robots/fetch.urdf (from the build's data folder).
   static std::string default_fetch_urdf_path();
@@ -42,6 +47,12 @@ struct FetchRobotOptions {
 inline constexpr std::array<const char*, 7> kFetchArmJointNames = {
     "shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint", "elbow_flex_joint",
     "forearm_roll_joint", "wrist_flex_joint",    "wrist_roll_joint"};
+
+// The links moved by the arm joints, shoulder to fingertips.
+inline constexpr std::array<const char*, 10> kFetchArmLinkNames = {
+    "shoulder_pan_link",     "shoulder_lift_link",   "upperarm_roll_link", "elbow_flex_link",
+    "forearm_roll_link",     "wrist_flex_link",      "wrist_roll_link",    "gripper_link",
+    "r_gripper_finger_link", "l_gripper_finger_link"};
 
 // ---------------------------------------------------------------------------------------------
 // FetchRobot
@@ -76,9 +87,9 @@ class FetchRobot {
   Eigen::Vector3d p_WGrip() const;
   // World linear velocity of the grip point (m/s).
   Eigen::Vector3d v_WGrip() const;
-  // Finger joint positions (r, l) in metres; positive opens.
+  // Finger joint positions (r, l) in metres; positive opens (0 when blocked).
   Eigen::Vector2d finger_positions() const;
-  // Finger joint velocities (r, l) in m/s.
+  // Finger joint velocities (r, l) in m/s (0 when blocked).
   Eigen::Vector2d finger_velocities() const;
 
   // ------------------------------------------------------------------ control
@@ -89,9 +100,7 @@ class FetchRobot {
   // is re-anchored at the gripper's current pose plus 0.05 m * a[0:3], with the fixed downward
   // orientation; each finger's servo target is clip(q + a[3], 0, 0.2) (unless blocked).
   void set_action(const Eigen::Vector4d& action);
-  // Runs after the physics substeps of an env step: in blocked mode resets the fingers to 0.
-  void after_env_step();
-  // set_action + 20 world substeps + after_env_step.
+  // set_action + 20 world substeps.
   void step(const Eigen::Vector4d& action);
 
   // The multibody model (links, joints, frames) behind the robot.
@@ -110,10 +119,10 @@ class FetchRobot {
   std::unique_ptr<SoftWeldConstraint> weld_;
   std::unique_ptr<JointDampingForces> arm_damping_;
   std::unique_ptr<JointSpringDamperConstraint> finger_drive_;
-  std::array<int, 7> arm_joint_indices_{};  // indices into model_->joints()
-  std::array<int, 2> finger_joint_indices_{};  // (r, l)
-  int gripper_frame_ = -1;                  // frame index of gripper_link
-  int grip_frame_ = -1;                     // frame index of grip
+  std::array<int, 7> arm_joint_indices_{};           // indices into model_->joints()
+  std::array<int, 2> finger_joint_indices_{-1, -1};  // (r, l); -1 when blocked
+  int gripper_frame_ = -1;                           // frame index of gripper_link
+  int grip_frame_ = -1;                              // frame index of grip
 };
 
 }  // namespace nsr::sim

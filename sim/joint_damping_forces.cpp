@@ -1,8 +1,8 @@
 #include "sim/joint_damping_forces.h"
 
-#include <stdexcept>
-
 #include <BulletDynamics/Featherstone/btMultiBody.h>
+
+#include <stdexcept>
 
 #include "sim/robot_model.h"
 

@@ -1,9 +1,9 @@
 #include "sim/joint_spring_damper_constraint.h"
 
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+
 #include <algorithm>
 #include <stdexcept>
-
-#include <BulletDynamics/Featherstone/btMultiBody.h>
 
 #include "sim/island_id.h"
 #include "sim/robot_model.h"
@@ -14,10 +14,10 @@ namespace nsr::sim {
 JointSpringDamperConstraint::JointSpringDamperConstraint(RobotModel& robot,
                                                          std::vector<JointDrive> drives)
     // Body B = body A with an all-zero Jacobian: the rows act within the robot only.
-    : btMultiBodyConstraint(&robot.multibody(), &robot.multibody(),
-                            drives.empty() ? -1 : robot.joints().at(drives.front().joint).bullet_link,
-                            -1, static_cast<int>(drives.size()), false,
-                            MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
+    : btMultiBodyConstraint(
+          &robot.multibody(), &robot.multibody(),
+          drives.empty() ? -1 : robot.joints().at(drives.front().joint).bullet_link, -1,
+          static_cast<int>(drives.size()), false, MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
       robot_(robot),
       drives_(std::move(drives)) {
   if (drives_.empty()) throw std::invalid_argument("JointSpringDamperConstraint: no drives");
@@ -61,9 +61,8 @@ void JointSpringDamperConstraint::createConstraintRows(btMultiBodyConstraintArra
     solver_row.m_orgDofIndex = row;
     // Implicit spring-damper: lambda = dt (kp (q* - q) - (kp dt + kd) qdot').
     const double q = robot_.joint_position(drive.joint);
-    const double v_target =
-        std::clamp(drive.stiffness * (drive.target_position - q) / k_eff,
-                   (drive.lower_limit - q) / dt, (drive.upper_limit - q) / dt);
+    const double v_target = std::clamp(drive.stiffness * (drive.target_position - q) / k_eff,
+                                       (drive.lower_limit - q) / dt, (drive.upper_limit - q) / dt);
     const double regulariser = 1.0 / (dt * k_eff);
     pose_soft_row(solver_row, v_target, v_now, regulariser);
   }

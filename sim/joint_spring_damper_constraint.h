@@ -6,9 +6,9 @@
 // soft row the same force law is integrated implicitly and is stable for any gains:
 //   F = kp (q* - q - dt qdot') - kd qdot'   (qdot' = velocity at the end of the substep).
 
-#include <vector>
-
 #include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
+
+#include <vector>
 
 namespace nsr::sim {
 
@@ -16,10 +16,10 @@ class RobotModel;
 
 // One driven joint: stiffness towards a target plus damping.
 struct JointDrive {
-  int joint = -1;                  // index into RobotModel::joints()
-  double stiffness = 0.0;          // N m/rad or N/m (0: pure damping)
-  double damping = 0.0;            // N m s/rad or N s/m
-  double target_position = 0.0;    // rad or m
+  int joint = -1;                // index into RobotModel::joints()
+  double stiffness = 0.0;        // N m/rad or N/m (0: pure damping)
+  double damping = 0.0;          // N m s/rad or N s/m
+  double target_position = 0.0;  // rad or m
   // The drive never pushes the joint past these in one substep: a target beyond a joint limit
   // would otherwise fight the (hard) limit constraint, which the iterative solver resolves badly.
   double lower_limit = -1e30;

@@ -1,11 +1,11 @@
 #include "sim/mesh_library.h"
 
-#include <filesystem>
-#include <stdexcept>
-
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+
+#include <assimp/Importer.hpp>
+#include <filesystem>
+#include <stdexcept>
 
 namespace nsr::sim {
 namespace {

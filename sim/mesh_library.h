@@ -1,6 +1,7 @@
 #pragma once
 // Triangle meshes read from disk with assimp, loaded once per path and shared.
 
+#include <Eigen/Core>
 #include <array>
 #include <map>
 #include <memory>
@@ -8,15 +9,13 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 namespace nsr::sim {
 
 // A triangle mesh in its file's coordinates (metres).
 struct TriangleMesh {
-  std::string path;                                   // the file it came from
-  std::vector<Eigen::Vector3d> vertices;              // vertex positions
-  std::vector<std::array<int, 3>> triangles;          // vertex indices, counter-clockwise
+  std::string path;                                            // the file it came from
+  std::vector<Eigen::Vector3d> vertices;                       // vertex positions
+  std::vector<std::array<int, 3>> triangles;                   // vertex indices, counter-clockwise
   Eigen::Vector3d bounding_box_min = Eigen::Vector3d::Zero();  // axis-aligned bounds
   Eigen::Vector3d bounding_box_max = Eigen::Vector3d::Zero();
 };

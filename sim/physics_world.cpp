@@ -1,19 +1,18 @@
 #include "sim/physics_world.h"
 
-#include <algorithm>
-#include <cmath>
-
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 #include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
-#include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include "sim/bullet_conversions.h"
 #include "sim/collision_filter.h"
@@ -127,8 +126,11 @@ BodyHandle PhysicsWorld::add_rigid_body(std::unique_ptr<btCollisionShape> shape,
 }
 
 BodyHandle PhysicsWorld::add_ground_plane(double height_m, const SurfaceProperties& surface) {
-  auto plane = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), height_m);
-  return add_rigid_body(std::move(plane), Eigen::Isometry3d::Identity(), 0.0, surface);
+  // A 100 m x 100 m slab rather than Bullet's infinite plane: the plane's infinite bounding box
+  // overlaps every body in the broadphase, so each substep would test every link against it.
+  const Eigen::Vector3d half_extents(50.0, 50.0, 0.5);
+  return add_static_box(Eigen::Vector3d(0.0, 0.0, height_m - half_extents.z()), half_extents,
+                        surface);
 }
 
 BodyHandle PhysicsWorld::add_static_box(const Eigen::Vector3d& p_WB,

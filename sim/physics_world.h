@@ -2,12 +2,11 @@
 // The Bullet multibody world of the project: gravity, the fixed 0.002 s step, solver settings,
 // collision filtering, and static and free primitive bodies (table, floor, object).
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 class btMultiBodyDynamicsWorld;
 class btCollisionObject;
@@ -76,7 +75,7 @@ class PhysicsWorld {
   const WorldSettings& settings() const { return settings_; }
 
   // ------------------------------------------------------------------ bodies
-  // An infinite static plane z = height (the floor).
+  // The floor: a static slab whose top is the plane z = height (100 m across).
   BodyHandle add_ground_plane(double height_m, const SurfaceProperties& surface = {});
   // A static box (a table) with its centre at p_WB and the given half-extents.
   BodyHandle add_static_box(const Eigen::Vector3d& p_WB, const Eigen::Vector3d& half_extents_m,
@@ -85,9 +84,8 @@ class PhysicsWorld {
   BodyHandle add_free_box(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& half_extents_m,
                           double mass_kg, const SurfaceProperties& surface = {});
   // A free cylinder along its z (the puck) of the given mass with its pose X_WB.
-  BodyHandle add_free_cylinder(const Eigen::Isometry3d& X_WB, double radius_m,
-                               double half_height_m, double mass_kg,
-                               const SurfaceProperties& surface = {});
+  BodyHandle add_free_cylinder(const Eigen::Isometry3d& X_WB, double radius_m, double half_height_m,
+                               double mass_kg, const SurfaceProperties& surface = {});
   // Pose and velocities of a free body.
   Eigen::Isometry3d body_pose(BodyHandle body) const;
   Eigen::Vector3d body_linear_velocity(BodyHandle body) const;

@@ -1,11 +1,11 @@
 #include "sim/robot_model.h"
 
-#include <stdexcept>
-
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <stdexcept>
 
 #include "sim/bullet_conversions.h"
 #include "sim/physics_world.h"

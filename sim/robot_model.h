@@ -2,17 +2,17 @@
 // An articulated robot loaded from a URDF into the Bullet world: its links (bodies), joints,
 // named frames and visuals, and the kinematic queries the controllers and tasks need.
 
-#include <map>
-#include <memory>
-#include <string>
-#include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <LinearMath/btAlignedObjectArray.h>
 #include <LinearMath/btMatrix3x3.h>
 #include <LinearMath/btQuaternion.h>
 #include <LinearMath/btVector3.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "sim/physics_world.h"
 
@@ -31,22 +31,22 @@ enum class JointType { kRevolute, kContinuous, kPrismatic };
 
 // One moving (1-DoF) joint of the robot.
 struct JointInfo {
-  std::string name;            // URDF joint name
+  std::string name;  // URDF joint name
   JointType type = JointType::kRevolute;
-  int bullet_link = -1;        // index of the Bullet link this joint moves
-  int velocity_index = -1;     // index into btMultiBody::getVelocityVector() (6 + dof offset)
-  bool has_limits = false;     // revolute and prismatic joints; continuous have none
-  double lower = 0.0;          // rad or m
-  double upper = 0.0;          // rad or m
-  double damping = 0.0;        // URDF <dynamics damping> (N m s/rad or N s/m)
-  double effort = 0.0;         // URDF effort limit (informational)
+  int bullet_link = -1;     // index of the Bullet link this joint moves
+  int velocity_index = -1;  // index into btMultiBody::getVelocityVector() (6 + dof offset)
+  bool has_limits = false;  // revolute and prismatic joints; continuous have none
+  double lower = 0.0;       // rad or m
+  double upper = 0.0;       // rad or m
+  double damping = 0.0;     // URDF <dynamics damping> (N m s/rad or N s/m)
+  double effort = 0.0;      // URDF effort limit (informational)
 };
 
 // A named frame rigidly attached to one Bullet body: every URDF link becomes one (links joined
 // by fixed joints share a body).
 struct FrameInfo {
-  std::string name;           // URDF link name
-  int bullet_link = -1;       // Bullet link index of the body it rides on (-1 = base)
+  std::string name;      // URDF link name
+  int bullet_link = -1;  // Bullet link index of the body it rides on (-1 = base)
   Eigen::Isometry3d X_IF = Eigen::Isometry3d::Identity();  // frame F in the body's inertial frame I
 };
 
@@ -54,16 +54,16 @@ struct FrameInfo {
 struct GeometryInfo {
   enum class Kind { kMesh, kBox, kCylinder, kSphere };
   Kind kind = Kind::kBox;
-  std::string mesh_path;                         // resolved path (kMesh)
+  std::string mesh_path;  // resolved path (kMesh)
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
   Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  // full sizes (kBox)
-  double radius = 0.0;                           // kCylinder, kSphere
-  double length = 0.0;                           // kCylinder, along its z
+  double radius = 0.0;                                 // kCylinder, kSphere
+  double length = 0.0;                                 // kCylinder, along its z
 };
 
 // One visual element of the robot, for the renderer's scene snapshot.
 struct VisualInfo {
-  int frame = -1;                                // index into frames()
+  int frame = -1;                                          // index into frames()
   Eigen::Isometry3d X_FV = Eigen::Isometry3d::Identity();  // visual V in its frame F
   GeometryInfo geometry;
   Eigen::Vector4d rgba{0.8, 0.8, 0.8, 1.0};
@@ -149,9 +149,9 @@ class RobotModel : public PhysicsWorld::SubstepListener {
   PhysicsWorld& world_;
   std::string name_;
   btMultiBody* multibody_ = nullptr;
-  std::vector<btMultiBodyLinkCollider*> colliders_;       // owned
+  std::vector<btMultiBodyLinkCollider*> colliders_;  // owned
   std::map<int, btMultiBodyLinkCollider*> collider_by_link_;
-  std::vector<btMultiBodyConstraint*> constraints_;       // owned (joint limits)
+  std::vector<btMultiBodyConstraint*> constraints_;  // owned (joint limits)
   std::vector<JointInfo> joints_;
   std::vector<FrameInfo> frames_;
   std::vector<VisualInfo> visuals_;

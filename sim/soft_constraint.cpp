@@ -1,9 +1,9 @@
 #include "sim/soft_constraint.h"
 
+#include <BulletDynamics/Featherstone/btMultiBodySolverConstraint.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <BulletDynamics/Featherstone/btMultiBodySolverConstraint.h>
 
 namespace nsr::sim {
 
@@ -36,9 +36,7 @@ double SoftConstraintParameters::stiffness() const {
   return 1.0 / (d * d * time_constant_s * time_constant_s * damping_ratio * damping_ratio);
 }
 
-double SoftConstraintParameters::damping() const {
-  return 2.0 / (impedance_max * time_constant_s);
-}
+double SoftConstraintParameters::damping() const { return 2.0 / (impedance_max * time_constant_s); }
 
 // ---------------------------------------------------------------------------------------------
 // Bullet rows

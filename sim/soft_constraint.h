@@ -16,8 +16,8 @@ namespace nsr::sim {
 struct SoftConstraintParameters {
   double time_constant_s = 0.02;
   double damping_ratio = 1.0;
-  double impedance_min = 0.9;     // d at zero violation
-  double impedance_max = 0.95;    // d at violations beyond `width`
+  double impedance_min = 0.9;      // d at zero violation
+  double impedance_max = 0.95;     // d at violations beyond `width`
   double impedance_width = 0.001;  // m or rad
   double impedance_midpoint = 0.5;
   double impedance_power = 2.0;

@@ -1,8 +1,8 @@
 #include "sim/soft_weld_constraint.h"
 
-#include <cmath>
-
 #include <BulletDynamics/Featherstone/btMultiBody.h>
+
+#include <cmath>
 
 #include "sim/bullet_conversions.h"
 #include "sim/island_id.h"

@@ -2,10 +2,10 @@
 // The benchmark's mocap weld: a soft 6-DoF constraint pulling one robot frame onto a target
 // pose in world, with MuJoCo's solref/solimp dynamics (critically damped, time constant 0.02 s).
 
-#include <array>
-
 #include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
+
 #include <Eigen/Geometry>
+#include <array>
 
 #include "sim/physics_world.h"
 #include "sim/soft_constraint.h"

@@ -1,12 +1,5 @@
 #include "sim/urdf_loader.h"
 
-#include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <functional>
-#include <sstream>
-#include <stdexcept>
-
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
@@ -14,14 +7,21 @@
 #include <BulletCollision/CollisionShapes/btSphereShape.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-#include "sim/joint_limit_constraint.h"
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
-#include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+
 #include "sim/bullet_conversions.h"
+#include "sim/joint_limit_constraint.h"
 #include "sim/mesh_library.h"
 
 namespace nsr::sim {
@@ -64,14 +64,15 @@ Eigen::Vector3d to_eigen(const urdf::Vector3& v) { return {v.x, v.y, v.z}; }
 // Mass properties accumulated about the body frame L (the frame of its primary URDF link).
 struct MassProperties {
   double mass = 0.0;
-  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();  // sum m_i c_i (in L)
+  Eigen::Vector3d first_moment = Eigen::Vector3d::Zero();     // sum m_i c_i (in L)
   Eigen::Matrix3d inertia_about_L = Eigen::Matrix3d::Zero();  // sum of inertias about L's origin
 
   // Adds a point-mass-with-inertia: mass m, centre c (in L), inertia I_c about c, in L's axes.
   void add(double m, const Eigen::Vector3d& c, const Eigen::Matrix3d& I_c) {
     mass += m;
     first_moment += m * c;
-    inertia_about_L += I_c + m * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+    inertia_about_L +=
+        I_c + m * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
   }
 };
 
@@ -84,9 +85,9 @@ struct CollisionElement {
 
 // One body of the multibody under construction.
 struct Body {
-  std::string primary_link;              // the URDF link whose frame is the body frame L
-  int parent_body = -1;                  // -1 for the base
-  const urdf::Joint* joint = nullptr;    // the moving joint into this body (nullptr for base)
+  std::string primary_link;            // the URDF link whose frame is the body frame L
+  int parent_body = -1;                // -1 for the base
+  const urdf::Joint* joint = nullptr;  // the moving joint into this body (nullptr for base)
   Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  // joint frame in parent body frame
   MassProperties mass_properties;
   std::vector<CollisionElement> collisions;
@@ -116,7 +117,10 @@ class Loader {
   GeometryInfo geometry_of(const urdf::Geometry& geometry, const std::string& element) const;
   std::string resolve_mesh_path(const std::string& filename, const std::string& element) const;
   void compute_inertial_frame(Body& body, const std::string& element) const;
-  std::unique_ptr<btCollisionShape> make_shape(const CollisionElement& element);
+  // The Bullet shape of an element; a mesh's hull vertices are moved by X_SG (shape frame S <-
+  // geometry frame G; primitives ignore it and are placed by their compound).
+  std::unique_ptr<btCollisionShape> make_shape(const CollisionElement& element,
+                                               const Eigen::Isometry3d& X_SG);
   btMultiBody* build_multibody(RobotModel& model);
 
   std::string path_;
@@ -167,9 +171,9 @@ std::string Loader::resolve_mesh_path(const std::string& filename,
     if (slash == std::string::npos) fail(element, "malformed package path '" + filename + "'");
     const std::string package = rest.substr(0, slash);
     auto found = options_.package_directories.find(package);
-    const fs::path package_dir =
-        found != options_.package_directories.end() ? fs::path(found->second)
-                                                    : urdf_dir.parent_path();
+    const fs::path package_dir = found != options_.package_directories.end()
+                                     ? fs::path(found->second)
+                                     : urdf_dir.parent_path();
     resolved = package_dir / rest.substr(slash + 1);
   } else if (filename.rfind("file://", 0) == 0) {
     resolved = filename.substr(7);
@@ -182,8 +186,7 @@ std::string Loader::resolve_mesh_path(const std::string& filename,
   return resolved.string();
 }
 
-GeometryInfo Loader::geometry_of(const urdf::Geometry& geometry,
-                                 const std::string& element) const {
+GeometryInfo Loader::geometry_of(const urdf::Geometry& geometry, const std::string& element) const {
   GeometryInfo info;
   switch (geometry.type) {
     case urdf::Geometry::MESH: {
@@ -226,7 +229,8 @@ GeometryInfo Loader::geometry_of(const urdf::Geometry& geometry,
 // Tree walk: split the URDF tree into bodies at moving joints
 // ---------------------------------------------------------------------------------------------
 
-void Loader::add_link_contents(const urdf::Link& link, int body_index, const Eigen::Isometry3d& X_LF) {
+void Loader::add_link_contents(const urdf::Link& link, int body_index,
+                               const Eigen::Isometry3d& X_LF) {
   Body& body = bodies_[body_index];
   const std::string element = "link '" + link.name + "'";
   const int frame_slot = static_cast<int>(body.frames.size());
@@ -247,8 +251,9 @@ void Loader::add_link_contents(const urdf::Link& link, int body_index, const Eig
     const Eigen::Vector3d moments = eigen.eigenvalues();
     const double tolerance = 1e-12 + 1e-9 * moments.cwiseAbs().maxCoeff();
     if ((moments.array() <= 0).any() || moments(0) + moments(1) < moments(2) - tolerance)
-      fail(element, "inertia tensor is not a rigid body's (principal moments must be positive "
-                    "and satisfy the triangle inequality)");
+      fail(element,
+           "inertia tensor is not a rigid body's (principal moments must be positive "
+           "and satisfy the triangle inequality)");
     const Eigen::Isometry3d X_LC = X_LF * to_isometry(inertial.origin);
     const Eigen::Matrix3d R = X_LC.linear();
     body.mass_properties.add(inertial.mass, X_LC.translation(), R * I * R.transpose());
@@ -334,7 +339,8 @@ void Loader::compute_inertial_frame(Body& body, const std::string& element) cons
   }
   const Eigen::Vector3d c = mp.first_moment / mp.mass;
   Eigen::Matrix3d I_c =
-      mp.inertia_about_L - mp.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+      mp.inertia_about_L -
+      mp.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
 
   // Armature: a rotor inertia about the joint axis (a massless inertia, so no parallel-axis term).
   if (body.joint != nullptr) {
@@ -361,7 +367,8 @@ void Loader::compute_inertial_frame(Body& body, const std::string& element) cons
 // Bullet shapes and the multibody
 // ---------------------------------------------------------------------------------------------
 
-std::unique_ptr<btCollisionShape> Loader::make_shape(const CollisionElement& element) {
+std::unique_ptr<btCollisionShape> Loader::make_shape(const CollisionElement& element,
+                                                     const Eigen::Isometry3d& X_SG) {
   const GeometryInfo& g = element.geometry;
   std::unique_ptr<btCollisionShape> shape;
   switch (g.kind) {
@@ -369,7 +376,7 @@ std::unique_ptr<btCollisionShape> Loader::make_shape(const CollisionElement& ele
       const auto mesh = meshes_.load(g.mesh_path);
       auto hull = std::make_unique<btConvexHullShape>();
       for (const Eigen::Vector3d& p : mesh->vertices)
-        hull->addPoint(to_bullet(Eigen::Vector3d(p.cwiseProduct(g.mesh_scale))), false);
+        hull->addPoint(to_bullet(Eigen::Vector3d(X_SG * p.cwiseProduct(g.mesh_scale))), false);
       hull->recalcLocalAabb();
       hull->optimizeConvexHull();  // keep only the hull's vertices
       shape = std::move(hull);
@@ -484,25 +491,33 @@ std::unique_ptr<RobotModel> Loader::load() {
       if (info.has_limits) {
         if (info.lower > info.upper)
           fail("joint '" + joint.name + "'", "lower limit above upper limit");
-        model->add_constraint(
-            new JointLimitConstraint(multibody, link, info.lower, info.upper));
+        model->add_constraint(new JointLimitConstraint(multibody, link, info.lower, info.upper));
       }
     }
 
-    // One compound collider per body (shapes relative to the inertial frame).
+    // One collider per body, its shapes placed relative to the inertial frame I: a lone mesh
+    // becomes a convex hull with its vertices moved into I (no compound: compound pairs cost
+    // Bullet several times more per substep); anything else a compound of its elements.
     if (body.collisions.empty()) continue;
-    auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
     const Eigen::Isometry3d X_IL = body.X_LI.inverse();
-    for (const CollisionElement& element : body.collisions) {
-      btCollisionShape* child = world_.own_shape(make_shape(element));
-      compound->addChildShape(to_bullet(Eigen::Isometry3d(X_IL * element.X_LG)), child);
+    btCollisionShape* shape = nullptr;
+    if (body.collisions.size() == 1 &&
+        body.collisions[0].geometry.kind == GeometryInfo::Kind::kMesh) {
+      shape = world_.own_shape(make_shape(body.collisions[0], X_IL * body.collisions[0].X_LG));
+    } else {
+      auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
+      for (const CollisionElement& element : body.collisions) {
+        btCollisionShape* child =
+            world_.own_shape(make_shape(element, Eigen::Isometry3d::Identity()));
+        compound->addChildShape(to_bullet(Eigen::Isometry3d(X_IL * element.X_LG)), child);
+      }
+      shape = world_.own_shape(std::move(compound));
     }
-    btCollisionShape* shape = world_.own_shape(std::move(compound));
     auto* collider = new btMultiBodyLinkCollider(multibody, link);
     collider->setCollisionShape(shape);
-    const SurfaceProperties& surface =
-        options_.link_surfaces.count(body.primary_link) ? options_.link_surfaces.at(body.primary_link)
-                                                        : options_.default_surface;
+    const SurfaceProperties& surface = options_.link_surfaces.count(body.primary_link)
+                                           ? options_.link_surfaces.at(body.primary_link)
+                                           : options_.default_surface;
     collider->setFriction(surface.sliding_friction);
     collider->setSpinningFriction(surface.torsional_friction_m);
     collider->setRollingFriction(surface.rolling_friction_m);
@@ -513,7 +528,8 @@ std::unique_ptr<RobotModel> Loader::load() {
       // The fixed base is static: it collides with moving things only.
       group = btBroadphaseProxy::StaticFilter;
       mask = btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter;
-      collider->setCollisionFlags(collider->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+      collider->setCollisionFlags(collider->getCollisionFlags() |
+                                  btCollisionObject::CF_STATIC_OBJECT);
       multibody->setBaseCollider(collider);
     } else {
       multibody->getLink(link).m_collider = collider;
@@ -532,8 +548,7 @@ std::unique_ptr<RobotModel> Loader::load() {
   }
   for (const auto& [first, second] : options_.excluded_collision_pairs) {
     for (const std::string& name : {first, second})
-      if (!model->has_frame(name))
-        fail("excluded collision pair", "no link named '" + name + "'");
+      if (!model->has_frame(name)) fail("excluded collision pair", "no link named '" + name + "'");
     auto a = collider_of_link.find(first);
     auto b = collider_of_link.find(second);
     if (a != collider_of_link.end() && b != collider_of_link.end())

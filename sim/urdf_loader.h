@@ -10,13 +10,12 @@
 //   convex hulls; mesh paths are relative to the URDF or package://NAME/...;
 // - parent-child bodies never collide, nor do the named pairs of `excluded_collision_pairs`.
 
+#include <Eigen/Geometry>
 #include <map>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "sim/physics_world.h"
 #include "sim/robot_model.h"

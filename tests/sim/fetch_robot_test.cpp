@@ -3,10 +3,14 @@
 
 #include "sim/fetch_robot.h"
 
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
+#include <set>
 
 #include "sim/physics_world.h"
 #include "sim/robot_model.h"
@@ -78,24 +82,33 @@ TEST_P(FkTest, MatchesReference) {
   EXPECT_LT((X.translation() - c.p_gripper).norm(), 1e-3) << X.translation().transpose();
   EXPECT_LT((robot.p_WGrip() - c.p_grip).norm(), 1e-3) << robot.p_WGrip().transpose();
   const Eigen::Quaterniond q(X.linear());
-  EXPECT_LT(std::abs(std::abs(q.dot(c.q_gripper)) - 1.0), 1e-6 + 1e-3)
-      << q.coeffs().transpose();
+  EXPECT_LT(std::abs(std::abs(q.dot(c.q_gripper)) - 1.0), 1e-6 + 1e-3) << q.coeffs().transpose();
   EXPECT_GT(std::abs(q.dot(c.q_gripper)), 0.9995);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     ReferenceCases, FkTest,
-    testing::Values(
-        FkCase{"zero_placed", 0.0, {0, 0, 0, 0, 0, 0, 0}, kTaskBase, {1.81990, 0.74410, 0.78600},
-               Eigen::Quaterniond(1, 0, 0, 0), {1.83990, 0.74410, 0.78600}},
-        FkCase{"case1", 0.1, {0.5, -0.3, 0.2, 1.0, -0.4, 0.8, 0.3}, kZeroSlidesBase,
-               {0.95014, 0.63985, 0.48644},
-               Eigen::Quaterniond(0.72957, -0.20059, 0.63368, 0.16106).normalized(),
-               {0.95304, 0.63946, 0.46665}},
-        FkCase{"case2_settled", 0.0, {0, -0.826128, 0, 1.444874, 0, 0.951995, 0}, kTaskBase,
-               {1.34197, 0.74410, 0.55346},
-               Eigen::Quaterniond(0.70713, 0, 0.70709, 0).normalized(),
-               {1.34197, 0.74410, 0.53346}}),
+    testing::Values(FkCase{"zero_placed",
+                           0.0,
+                           {0, 0, 0, 0, 0, 0, 0},
+                           kTaskBase,
+                           {1.81990, 0.74410, 0.78600},
+                           Eigen::Quaterniond(1, 0, 0, 0),
+                           {1.83990, 0.74410, 0.78600}},
+                    FkCase{"case1",
+                           0.1,
+                           {0.5, -0.3, 0.2, 1.0, -0.4, 0.8, 0.3},
+                           kZeroSlidesBase,
+                           {0.95014, 0.63985, 0.48644},
+                           Eigen::Quaterniond(0.72957, -0.20059, 0.63368, 0.16106).normalized(),
+                           {0.95304, 0.63946, 0.46665}},
+                    FkCase{"case2_settled",
+                           0.0,
+                           {0, -0.826128, 0, 1.444874, 0, 0.951995, 0},
+                           kTaskBase,
+                           {1.34197, 0.74410, 0.55346},
+                           Eigen::Quaterniond(0.70713, 0, 0.70709, 0).normalized(),
+                           {1.34197, 0.74410, 0.53346}}),
     [](const testing::TestParamInfo<FkCase>& info) { return std::string(info.param.name); });
 
 // ---------------------------------------------------------------------------------------------
@@ -110,7 +123,7 @@ TEST(FetchRobotSetup, GripRestsAtReferencePointingDown) {
       << scene.robot.p_WGrip().transpose();
   EXPECT_LT(pointing_down_error(scene.robot), 0.01);
   EXPECT_LT(scene.robot.v_WGrip().norm(), 0.01);  // at rest
-  EXPECT_NEAR(scene.world.time_s(), 0.4, 1e-12);   // 200 substeps
+  EXPECT_NEAR(scene.world.time_s(), 0.4, 1e-12);  // 200 substeps
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -225,9 +238,56 @@ TEST(FetchRobotStability, RandomActionsStayFinite) {
     const Eigen::Vector2d fingers = scene.robot.finger_positions();
     ASSERT_GE(fingers.minCoeff(), -1e-3) << "step " << step;
     ASSERT_LE(fingers.maxCoeff(), 0.05 + 1e-3) << "step " << step;
-    if (step % 100 == 99) worst_separation = std::max(worst_separation, max_frame_separation(scene.robot));
+    if (step % 100 == 99)
+      worst_separation = std::max(worst_separation, max_frame_separation(scene.robot));
   }
   EXPECT_LT(worst_separation, 1e-3);
+}
+
+// Justifies FetchRobotOptions::arm_self_collision = false: with arm-arm contacts modelled, held
+// random actions (reaching the edges of the workspace, into the table and the robot's body)
+// never bring two arm links into contact, while the arm does touch the robot's body.
+TEST(FetchRobotCollision, ArmLinksNeverTouchEachOther) {
+  PhysicsWorld world;
+  world.add_ground_plane(0.0);
+  world.add_static_box({1.3, 0.75, 0.2}, {0.25, 0.35, 0.2});
+  FetchRobotOptions options;
+  options.arm_self_collision = true;
+  FetchRobot robot(world, options);
+  robot.setup(0.2);
+  std::set<const btCollisionObject*> arm;
+  for (const char* link : kFetchArmLinkNames)
+    arm.insert(robot.model().collider_of_frame(robot.model().frame_index(link)));
+  const btCollisionObject* body =
+      robot.model().collider_of_frame(robot.model().frame_index("base_link"));
+  const JointState start = robot.model().joint_state();
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  btDispatcher& dispatcher = *world.bullet_world().getDispatcher();
+  int arm_arm_contacts = 0;
+  int arm_body_contacts = 0;
+  Eigen::Vector4d held = Eigen::Vector4d::Zero();
+  for (int step = 0; step < 1500; ++step) {
+    if (step % 150 == 0) robot.model().set_joint_state(start);
+    if (step % 10 == 0) held = action(uniform(rng), uniform(rng), uniform(rng), uniform(rng));
+    robot.set_action(held);
+    for (int substep = 0; substep < FetchRobot::kSubstepsPerEnvStep; ++substep) {
+      world.step(1);
+      for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
+        const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
+        int touching = 0;
+        for (int c = 0; c < manifold->getNumContacts(); ++c)
+          touching += manifold->getContactPoint(c).getDistance() < 0.0;
+        const bool a_arm = arm.count(manifold->getBody0()) > 0;
+        const bool b_arm = arm.count(manifold->getBody1()) > 0;
+        if (a_arm && b_arm) arm_arm_contacts += touching;
+        if ((a_arm && manifold->getBody1() == body) || (b_arm && manifold->getBody0() == body))
+          arm_body_contacts += touching;
+      }
+    }
+  }
+  EXPECT_EQ(arm_arm_contacts, 0);
+  EXPECT_GT(arm_body_contacts, 0);  // the search does reach poses where the arm meets the body
 }
 
 // The same action sequence twice gives bit-identical states.
