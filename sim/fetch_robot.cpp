@@ -1,6 +1,7 @@
 #include "sim/fetch_robot.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "sim/joint_damping_forces.h"
 #include "sim/joint_spring_damper_constraint.h"
@@ -162,18 +163,43 @@ Eigen::Vector2d FetchRobot::finger_velocities() const {
           model_->joint_velocity(finger_joint_indices_[1])};
 }
 
+void FetchRobot::restore(const JointState& state) {
+  model_->set_joint_state(state);
+  model_->clear_warm_start();
+  clear_applied_impulses(*weld_);
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.linear() = gripper_down_orientation().toRotationMatrix();
+  X_WT.translation() = X_WGripper().translation();
+  weld_->set_target(X_WT);
+  if (finger_drive_) {
+    clear_applied_impulses(*finger_drive_);
+    for (int f = 0; f < 2; ++f)
+      finger_drive_->drive(f).target_position = model_->joint_position(finger_joint_indices_[f]);
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Control
 // ---------------------------------------------------------------------------------------------
 
-void FetchRobot::setup(double gripper_extra_height_m) {
+void FetchRobot::setup(double gripper_extra_height_m, std::optional<double> approach_height_m) {
   Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
   X_WT.linear() = gripper_down_orientation().toRotationMatrix();
   X_WT.translation() = p_WGrip() + Eigen::Vector3d(-0.498, 0.005, -0.431 + gripper_extra_height_m);
-  weld_->set_target(X_WT);
   if (finger_drive_)
     for (int f = 0; f < 2; ++f) finger_drive_->drive(f).target_position = 0.0;
-  world_.step(10 * kSubstepsPerEnvStep);
+  const int substeps = 10 * kSubstepsPerEnvStep;
+  int approach_substeps = 0;
+  if (approach_height_m && X_WT.translation().z() < *approach_height_m) {
+    // First arrive above the target, then press down onto it (see the header).
+    Eigen::Isometry3d X_WAbove = X_WT;
+    X_WAbove.translation().z() = *approach_height_m;
+    weld_->set_target(X_WAbove);
+    approach_substeps = substeps / 2;
+    world_.step(approach_substeps);
+  }
+  weld_->set_target(X_WT);
+  world_.step(substeps - approach_substeps);
 }
 
 void FetchRobot::set_action(const Eigen::Vector4d& action) {

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "sim/robot_model.h"
@@ -92,10 +93,21 @@ class FetchRobot {
   // Finger joint velocities (r, l) in m/s (0 when blocked).
   Eigen::Vector2d finger_velocities() const;
 
+  // Restores a joint state (as saved with model().joint_state()) as a reset does: the weld and
+  // the finger servos hold the restored pose, and no impulse of earlier substeps carries over.
+  void restore(const JointState& state);
+
   // ------------------------------------------------------------------ control
   // The benchmark's setup: the weld target is set to grip + (-0.498, 0.005, -0.431 + h) with the
   // gripper pointing down, and 200 physics substeps pull the arm there.
-  void setup(double gripper_extra_height_m);
+  //
+  // With `approach_height_m` (gripper_link z), a target below it is approached from above: 100
+  // substeps to the target raised to that height, then 100 to the target. Push and Slide set
+  // their target 6 cm into the table. Pulled straight there, the fingers land 6 cm short and
+  // Bullet's hard friction holds them (the tangential pull is about the normal one, mu = 1);
+  // MuJoCo's soft contacts let them slide to within 6 mm of the target. Approaching from above
+  // reproduces MuJoCo's end state (initial_gripper_xpos within a few mm).
+  void setup(double gripper_extra_height_m, std::optional<double> approach_height_m = {});
   // Sets the controls for one env step from a 4-D action (clipped to [-1, 1]): the weld target
   // is re-anchored at the gripper's current pose plus 0.05 m * a[0:3], with the fixed downward
   // orientation; each finger's servo target is clip(q + a[3], 0, 0.2) (unless blocked).

@@ -13,9 +13,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "sim/bullet_conversions.h"
 #include "sim/collision_filter.h"
+#include "sim/soft_contact_solver.h"
 
 namespace nsr::sim {
 
@@ -27,7 +29,8 @@ struct BulletWorldParts {
   btDefaultCollisionConfiguration configuration;
   btCollisionDispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
-  btMultiBodyConstraintSolver solver;
+  explicit BulletWorldParts(const WorldSettings& settings) : solver(settings.robot_contacts) {}
+  SoftContactSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
   CollisionFilter filter;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
@@ -52,6 +55,8 @@ void apply_surface(btCollisionObject& object, const SurfaceProperties& surface) 
   object.setSpinningFriction(surface.torsional_friction_m);
   object.setRollingFriction(surface.rolling_friction_m);
   object.setRestitution(surface.restitution);
+  if (surface.contact_stiffness > 0)
+    object.setContactStiffnessAndDamping(surface.contact_stiffness, surface.contact_damping);
 }
 
 }  // namespace
@@ -61,11 +66,15 @@ void apply_surface(btCollisionObject& object, const SurfaceProperties& surface) 
 // ---------------------------------------------------------------------------------------------
 
 PhysicsWorld::PhysicsWorld(const WorldSettings& settings)
-    : settings_(settings), parts_(std::make_unique<BulletWorldParts>()) {
-  // Bullet keeps the combine rules in globals; every world of the project uses the max rule.
-  gCalculateCombinedFrictionCallback = &max_friction;
-  gCalculateCombinedSpinningFrictionCallback = &max_spinning_friction;
-  gCalculateCombinedRollingFrictionCallback = &max_rolling_friction;
+    : settings_(settings), parts_(std::make_unique<BulletWorldParts>(settings)) {
+  // Bullet keeps the combine rules in globals; every world of the project uses the max rule
+  // (set once, so that worlds may be built on several threads).
+  static std::once_flag combine_rules_installed;
+  std::call_once(combine_rules_installed, [] {
+    gCalculateCombinedFrictionCallback = &max_friction;
+    gCalculateCombinedSpinningFrictionCallback = &max_spinning_friction;
+    gCalculateCombinedRollingFrictionCallback = &max_rolling_friction;
+  });
 
   btMultiBodyDynamicsWorld& world = parts_->world;
   world.setGravity(to_bullet(settings_.gravity_W));

@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+
+#include "sim/soft_constraint.h"
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,6 +38,8 @@ struct WorldSettings {
   // Start the robot's constraint rows (weld, servos, limits) from the previous substep's
   // impulses: they change little from one substep to the next, so fewer iterations are needed.
   bool warm_start_robot_constraints = true;
+  // MuJoCo's soft contact parameters for every contact of the robot (sim/soft_contact_solver).
+  SoftConstraintParameters robot_contacts{0.015, 1.0, 0.945, 0.97, 0.0055, 0.5, 2.0};
   // Contact error reduction (fraction of penetration removed per substep).
   double contact_erp = 0.2;
   // Penetration allowed before contacts push back (m).
@@ -48,6 +52,9 @@ struct SurfaceProperties {
   double torsional_friction_m = 0.0;  // Bullet's spinning friction
   double rolling_friction_m = 0.0;
   double restitution = 0.0;
+  // Soft contact (N/m, N s/m), as a spring-damper along the normal; 0: Bullet's hard contact.
+  double contact_stiffness = 0.0;
+  double contact_damping = 0.0;
 };
 
 // Handle of a primitive body added to the world.

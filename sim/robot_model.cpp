@@ -143,6 +143,15 @@ void RobotModel::set_joint_state(const JointState& state) {
   update_kinematics();
 }
 
+void clear_applied_impulses(btMultiBodyConstraint& constraint) {
+  for (int row = 0; row < constraint.getNumRows(); ++row)
+    constraint.internalSetAppliedImpulse(row, 0.0);
+}
+
+void RobotModel::clear_warm_start() {
+  for (btMultiBodyConstraint* constraint : constraints_) clear_applied_impulses(*constraint);
+}
+
 void RobotModel::update_kinematics() {
   multibody_->forwardKinematics(world_to_local_, local_origin_);
   multibody_->updateCollisionObjectWorldTransforms(world_to_local_, local_origin_);

@@ -109,6 +109,8 @@ class RobotModel : public PhysicsWorld::SubstepListener {
   // The whole joint state, and restoring it (then the kinematics are updated).
   JointState joint_state() const;
   void set_joint_state(const JointState& state);
+  // Forgets the impulses the joint-limit rows carry from substep to substep (warm starting).
+  void clear_warm_start();
   // Recomputes link and collider poses from the joint positions. The world's substeps do it
   // themselves (after_substep); call it after setting joint positions by hand.
   void update_kinematics();
@@ -166,6 +168,9 @@ class RobotModel : public PhysicsWorld::SubstepListener {
   btAlignedObjectArray<btQuaternion> world_to_local_;
   btAlignedObjectArray<btVector3> local_origin_;
 };
+
+// Sets every row's remembered (warm-start) impulse of a constraint to zero.
+void clear_applied_impulses(btMultiBodyConstraint& constraint);
 
 // Path of the project's data folder (robots/, meshes/), compiled in from the build.
 std::string project_data_directory();

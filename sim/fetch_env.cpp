@@ -1,0 +1,345 @@
+#include "sim/fetch_env.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace nsr::sim {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// The scene of the tasks (fetch-tasks.md section 5)
+// ---------------------------------------------------------------------------------------------
+
+constexpr double kTimestep_s = 0.002;
+constexpr double kEnvDt_s = FetchRobot::kSubstepsPerEnvStep * kTimestep_s;  // 0.04
+constexpr double kObjectMass_kg = 2.0;
+constexpr double kCubeHalfSize_m = 0.025;
+constexpr double kPuckRadius_m = 0.025;
+constexpr double kPuckHalfHeight_m = 0.02;
+constexpr double kMinObjectGripDistance_m = 0.1;
+constexpr double kMaxGoalHeightAboveTable_m = 0.45;
+const Eigen::Vector4d kTableColour{0.93, 0.93, 0.93, 1.0};
+const Eigen::Vector4d kFloorColour{0.2, 0.2, 0.2, 1.0};
+const Eigen::Vector4d kObjectColour{0.2, 0.2, 0.2, 1.0};
+const Eigen::Vector4d kGoalColour{1.0, 0.0, 0.0, 1.0};
+
+// The table: Reach/Push/PickAndPlace box, or Slide's long low-friction table.
+struct TableGeometry {
+  Eigen::Vector3d centre;
+  Eigen::Vector3d half_extents;
+  double friction;
+};
+TableGeometry table_of(FetchTaskKind kind) {
+  if (kind == FetchTaskKind::kSlide)
+    return {{1.32441906, 0.75018422, 0.2}, {0.625, 0.45, 0.2}, 0.1};
+  return {{1.3, 0.75, 0.2}, {0.25, 0.35, 0.2}, 1.0};
+}
+
+// The floor's visual extent (MuJoCo planes collide everywhere; their size only shows).
+struct FloorGeometry {
+  Eigen::Vector2d centre;
+  Eigen::Vector2d half_size;
+};
+FloorGeometry floor_of(FetchTaskKind kind) {
+  if (kind == FetchTaskKind::kSlide) return {{1.0, 0.75}, {1.05, 0.7}};
+  return {{0.8, 0.75}, {0.85, 0.7}};
+}
+
+// Start pose of the object before setup settles it (just above the table, not half-sunk as in
+// the MJCF, which Bullet would eject violently).
+Eigen::Isometry3d object_start_pose(FetchTaskKind kind) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = kind == FetchTaskKind::kSlide ? Eigen::Vector3d(1.7, 1.1, 0.42)
+                                                  : Eigen::Vector3d(1.25, 0.53, 0.425);
+  return X;
+}
+
+SceneVisual box_visual(std::string name, const Eigen::Vector3d& centre,
+                       const Eigen::Vector3d& half_extents, const Eigen::Vector4d& rgba) {
+  SceneVisual visual;
+  visual.name = std::move(name);
+  visual.kind = SceneVisual::Kind::kBox;
+  visual.half_extents = half_extents;
+  visual.X_WV.translation() = centre;
+  visual.rgba = rgba;
+  return visual;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Rotations
+// ---------------------------------------------------------------------------------------------
+
+Eigen::Vector3d mat2euler(const Eigen::Matrix3d& R) {
+  const double cy = std::sqrt(R(2, 2) * R(2, 2) + R(1, 2) * R(1, 2));
+  if (cy > 1e-4)
+    return {-std::atan2(R(1, 2), R(2, 2)), -std::atan2(-R(0, 2), cy),
+            -std::atan2(R(0, 1), R(0, 0))};
+  return {0.0, -std::atan2(-R(0, 2), cy), -std::atan2(-R(1, 0), R(1, 1))};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Construction: scene and the benchmark's setup
+// ---------------------------------------------------------------------------------------------
+
+FetchEnv::FetchEnv(const FetchTaskConfig& config, const std::string& urdf_path)
+    : config_(config) {
+  spec_.id = config_.id;
+  spec_.observation_size = config_.has_object ? 25 : 10;
+  spec_.goal_size = 3;
+  spec_.action_size = 4;
+  spec_.max_episode_steps = config_.max_episode_steps;
+  result_.observation.observation = Eigen::VectorXd::Zero(spec_.observation_size);
+  result_.observation.achieved_goal = Eigen::VectorXd::Zero(3);
+  result_.observation.desired_goal = Eigen::VectorXd::Zero(3);
+  build_scene(urdf_path);
+
+  // _env_setup: the weld pulls the gripper to its start for 200 substeps, the object settles.
+  // Targets below the table are approached from above (see FetchRobot::setup): gripper_link
+  // 1 cm above where the fingertips (0.0385 m below it) touch the table top.
+  const TableGeometry table = table_of(config_.kind);
+  const double table_top = table.centre.z() + table.half_extents.z();
+  robot_->setup(config_.gripper_extra_height_m, table_top + 0.0385 + 0.01);
+  initial_gripper_xpos_ = robot_->p_WGrip();
+  initial_joints_ = robot_->model().joint_state();
+  if (config_.has_object) {
+    initial_object_pose_ = world_->body_pose(object_);
+    height_offset_ = initial_object_pose_.translation().z();
+  }
+  goal_ = initial_gripper_xpos_;
+  fill_observation();
+}
+
+FetchEnv::~FetchEnv() {
+  robot_.reset();  // before the world it lives in
+  world_.reset();
+}
+
+void FetchEnv::build_scene(const std::string& urdf_path) {
+  WorldSettings settings;
+  settings.timestep_s = kTimestep_s;
+  world_ = std::make_unique<PhysicsWorld>(settings);
+  world_->add_ground_plane(0.0);
+  const TableGeometry table = table_of(config_.kind);
+  SurfaceProperties table_surface;
+  table_surface.sliding_friction = table.friction;
+  world_->add_static_box(table.centre, table.half_extents, table_surface);
+
+  if (config_.has_object) {
+    SurfaceProperties object_surface;
+    object_surface.sliding_friction = config_.kind == FetchTaskKind::kSlide ? 0.1 : 1.0;
+    const Eigen::Isometry3d X_WO = object_start_pose(config_.kind);
+    object_ = config_.kind == FetchTaskKind::kSlide
+                  ? world_->add_free_cylinder(X_WO, kPuckRadius_m, kPuckHalfHeight_m,
+                                              kObjectMass_kg, object_surface)
+                  : world_->add_free_box(X_WO, Eigen::Vector3d::Constant(kCubeHalfSize_m),
+                                         kObjectMass_kg, object_surface);
+  }
+
+  FetchRobotOptions options;
+  options.urdf_path = urdf_path;
+  options.p_WBase = config_.p_WBase;
+  options.block_gripper = config_.block_gripper;
+  robot_ = std::make_unique<FetchRobot>(*world_, options);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reset and goal sampling (fetch-tasks.md section 4)
+// ---------------------------------------------------------------------------------------------
+
+const rl::GoalObservation& FetchEnv::reset(std::optional<std::uint64_t> seed) {
+  return reset(seed, ResetOverrides{});
+}
+
+const rl::GoalObservation& FetchEnv::reset(std::optional<std::uint64_t> seed,
+                                           const ResetOverrides& overrides) {
+  if (seed) rng_.seed(*seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto uniform = [&](double low, double high) { return low + (high - low) * unit(rng_); };
+
+  robot_->restore(initial_joints_);
+
+  // The object: at least 0.1 m from the gripper in xy; only x and y change.
+  const Eigen::Vector2d grip_xy = initial_gripper_xpos_.head<2>();
+  if (config_.has_object) {
+    Eigen::Vector2d object_xy = grip_xy;
+    if (overrides.object_xy) {
+      object_xy = *overrides.object_xy;
+    } else {
+      const double r = config_.object_range_m;
+      while ((object_xy - grip_xy).norm() < kMinObjectGripDistance_m)
+        object_xy = grip_xy + Eigen::Vector2d(uniform(-r, r), uniform(-r, r));
+    }
+    Eigen::Isometry3d X_WO = initial_object_pose_;
+    X_WO.translation().head<2>() = object_xy;
+    world_->set_body_pose(object_, X_WO);
+  }
+  world_->clear_contact_caches();
+
+  // The goal: around the initial grip point; on the table for object tasks, and for
+  // PickAndPlace in the air half of the time.
+  const double t = config_.target_range_m;
+  Eigen::Vector3d goal = initial_gripper_xpos_ +
+                         Eigen::Vector3d(uniform(-t, t), uniform(-t, t), uniform(-t, t));
+  if (config_.has_object) {
+    goal += config_.target_offset;
+    goal.z() = height_offset_;
+    if (config_.target_in_the_air && unit(rng_) < 0.5)
+      goal.z() += uniform(0.0, kMaxGoalHeightAboveTable_m);
+  }
+  goal_ = overrides.goal ? *overrides.goal : goal;
+
+  elapsed_steps_ = 0;
+  fill_observation();
+  result_.reward = compute_reward(Eigen::Vector3d(result_.observation.achieved_goal), goal_);
+  result_.is_success = is_success(Eigen::Vector3d(result_.observation.achieved_goal), goal_);
+  result_.terminated = false;
+  result_.truncated = false;
+  return result_.observation;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Step
+// ---------------------------------------------------------------------------------------------
+
+const rl::StepResult& FetchEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action) {
+  if (action.size() != spec_.action_size)
+    throw std::invalid_argument(spec_.id + ": action has " + std::to_string(action.size()) +
+                                " components, expected " + std::to_string(spec_.action_size));
+  robot_->step(Eigen::Vector4d(action(0), action(1), action(2), action(3)));
+  ++elapsed_steps_;
+  fill_observation();
+  const Eigen::Vector3d achieved = result_.observation.achieved_goal;
+  result_.reward = compute_reward(achieved, goal_);
+  result_.is_success = is_success(achieved, goal_);
+  result_.terminated = false;
+  result_.truncated = elapsed_steps_ >= spec_.max_episode_steps;
+  return result_;
+}
+
+void FetchEnv::fill_observation() {
+  Eigen::VectorXd& obs = result_.observation.observation;
+  const Eigen::Vector3d grip_pos = robot_->p_WGrip();
+  const Eigen::Vector3d grip_velp = robot_->v_WGrip() * kEnvDt_s;
+  const Eigen::Vector2d gripper_state = robot_->finger_positions();
+  const Eigen::Vector2d gripper_vel = robot_->finger_velocities() * kEnvDt_s;
+  if (!config_.has_object) {
+    // Reach: grip_pos, gripper_state, grip_velp, gripper_vel.
+    obs << grip_pos, gripper_state, grip_velp, gripper_vel;
+    result_.observation.achieved_goal = grip_pos;
+  } else {
+    const Eigen::Isometry3d X_WO = world_->body_pose(object_);
+    const Eigen::Vector3d object_pos = X_WO.translation();
+    const Eigen::Vector3d object_rot = mat2euler(X_WO.linear());
+    const Eigen::Vector3d object_velp = world_->body_linear_velocity(object_) * kEnvDt_s - grip_velp;
+    const Eigen::Vector3d object_velr = world_->body_angular_velocity(object_) * kEnvDt_s;
+    obs << grip_pos, object_pos, object_pos - grip_pos, gripper_state, object_rot, object_velp,
+        object_velr, grip_velp, gripper_vel;
+    result_.observation.achieved_goal = object_pos;
+  }
+  result_.observation.desired_goal = goal_;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rewards
+// ---------------------------------------------------------------------------------------------
+
+double FetchEnv::compute_reward(const Eigen::Vector3d& achieved,
+                                const Eigen::Vector3d& desired) const {
+  const double d = (achieved - desired).norm();
+  if (config_.dense_reward) return -d;
+  return d > config_.distance_threshold_m ? -1.0 : 0.0;
+}
+
+double FetchEnv::is_success(const Eigen::Vector3d& achieved, const Eigen::Vector3d& desired) const {
+  return (achieved - desired).norm() < config_.distance_threshold_m ? 1.0 : 0.0;
+}
+
+void FetchEnv::compute_reward(const Eigen::Ref<const Eigen::MatrixXd>& achieved,
+                              const Eigen::Ref<const Eigen::MatrixXd>& desired,
+                              Eigen::Ref<Eigen::VectorXd> rewards) const {
+  if (achieved.rows() != 3 || desired.rows() != 3 || achieved.cols() != desired.cols() ||
+      rewards.size() != achieved.cols())
+    throw std::invalid_argument(spec_.id +
+                                ": compute_reward expects 3 x N goals and N rewards");
+  for (Eigen::Index i = 0; i < achieved.cols(); ++i)
+    rewards(i) = compute_reward(Eigen::Vector3d(achieved.col(i)), Eigen::Vector3d(desired.col(i)));
+}
+
+// ---------------------------------------------------------------------------------------------
+// State access
+// ---------------------------------------------------------------------------------------------
+
+Eigen::Isometry3d FetchEnv::X_WObject() const {
+  return config_.has_object ? world_->body_pose(object_) : Eigen::Isometry3d::Identity();
+}
+
+SceneSnapshot FetchEnv::scene_snapshot() const {
+  SceneSnapshot snapshot;
+  snapshot.time_s = world_->time_s();
+  const RobotModel& model = robot_->model();
+  for (const VisualInfo& visual : model.visuals()) {
+    SceneVisual out;
+    out.name = model.frames()[visual.frame].name;
+    out.X_WV = model.X_WF(visual.frame) * visual.X_FV;
+    out.rgba = visual.rgba;
+    const GeometryInfo& g = visual.geometry;
+    switch (g.kind) {
+      case GeometryInfo::Kind::kMesh:
+        out.kind = SceneVisual::Kind::kMesh;
+        out.mesh_path = g.mesh_path;
+        out.scale = g.mesh_scale;
+        break;
+      case GeometryInfo::Kind::kBox:
+        out.kind = SceneVisual::Kind::kBox;
+        out.half_extents = 0.5 * g.box_size;
+        break;
+      case GeometryInfo::Kind::kCylinder:
+        out.kind = SceneVisual::Kind::kCylinder;
+        out.radius = g.radius;
+        out.half_length = 0.5 * g.length;
+        break;
+      case GeometryInfo::Kind::kSphere:
+        out.kind = SceneVisual::Kind::kSphere;
+        out.radius = g.radius;
+        break;
+    }
+    snapshot.visuals.push_back(out);
+  }
+  const TableGeometry table = table_of(config_.kind);
+  snapshot.visuals.push_back(box_visual("table", table.centre, table.half_extents, kTableColour));
+  const FloorGeometry floor = floor_of(config_.kind);
+  snapshot.visuals.push_back(box_visual(
+      "floor", Eigen::Vector3d(floor.centre.x(), floor.centre.y(), -0.001),
+      Eigen::Vector3d(floor.half_size.x(), floor.half_size.y(), 0.001), kFloorColour));
+  if (config_.has_object) {
+    SceneVisual object;
+    object.name = "object";
+    object.X_WV = X_WObject();
+    object.rgba = kObjectColour;
+    if (config_.kind == FetchTaskKind::kSlide) {
+      object.kind = SceneVisual::Kind::kCylinder;
+      object.radius = kPuckRadius_m;
+      object.half_length = kPuckHalfHeight_m;
+    } else {
+      object.kind = SceneVisual::Kind::kBox;
+      object.half_extents = Eigen::Vector3d::Constant(kCubeHalfSize_m);
+    }
+    snapshot.visuals.push_back(object);
+  }
+  SceneVisual goal;
+  goal.name = "goal";
+  goal.kind = SceneVisual::Kind::kSphere;
+  goal.radius = 0.02;
+  goal.X_WV.translation() = goal_;
+  goal.rgba = kGoalColour;
+  snapshot.visuals.push_back(goal);
+  return snapshot;
+}
+
+std::unique_ptr<FetchEnv> make_fetch_env(const std::string& id) {
+  return std::make_unique<FetchEnv>(FetchTaskConfig::from_id(id));
+}
+
+}  // namespace nsr::sim

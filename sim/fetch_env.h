@@ -1,0 +1,98 @@
+#pragma once
+// A Fetch task (Reach, Push, PickAndPlace, Slide) as a goal environment with the
+// Gymnasium-Robotics semantics: scene, setup, reset and goal sampling, observation, rewards.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "rl/goal_env.h"
+#include "sim/fetch_robot.h"
+#include "sim/fetch_task.h"
+#include "sim/physics_world.h"
+#include "sim/robot_model.h"
+#include "sim/scene_snapshot.h"
+
+namespace nsr::sim {
+
+// Overrides of what reset() would sample (the rollout command's --object-xy and --goal).
+struct ResetOverrides {
+  std::optional<Eigen::Vector2d> object_xy;
+  std::optional<Eigen::Vector3d> goal;
+};
+
+// One Fetch task in its own world.
+class FetchEnv : public rl::GoalEnv {
+ public:
+  // Builds the scene and runs the benchmark's setup (200 substeps). Throws on a bad URDF.
+  explicit FetchEnv(const FetchTaskConfig& config,
+                    const std::string& urdf_path = FetchRobotOptions::default_fetch_urdf_path());
+  ~FetchEnv() override;
+
+  // ------------------------------------------------------------------ rl::GoalEnv
+  const rl::GoalEnvSpec& spec() const override { return spec_; }
+  const rl::GoalObservation& reset(std::optional<std::uint64_t> seed = std::nullopt) override;
+  const rl::StepResult& step(const Eigen::Ref<const Eigen::VectorXd>& action) override;
+  void compute_reward(const Eigen::Ref<const Eigen::MatrixXd>& achieved,
+                      const Eigen::Ref<const Eigen::MatrixXd>& desired,
+                      Eigen::Ref<Eigen::VectorXd> rewards) const override;
+
+  // reset() with the sampled object xy and/or goal replaced. The object must keep its settled
+  // height and orientation; an override is used as given (no distance rule).
+  const rl::GoalObservation& reset(std::optional<std::uint64_t> seed,
+                                   const ResetOverrides& overrides);
+
+  // ------------------------------------------------------------------ task quantities
+  // Reward and success for one pair of goals.
+  double compute_reward(const Eigen::Vector3d& achieved, const Eigen::Vector3d& desired) const;
+  double is_success(const Eigen::Vector3d& achieved, const Eigen::Vector3d& desired) const;
+  // The grip position after setup (the centre of all sampling) and the settled object height.
+  const Eigen::Vector3d& initial_gripper_position() const { return initial_gripper_xpos_; }
+  double height_offset() const { return height_offset_; }
+  const Eigen::Vector3d& goal() const { return goal_; }
+  // Steps since the last reset.
+  int elapsed_steps() const { return elapsed_steps_; }
+  const FetchTaskConfig& config() const { return config_; }
+
+  // ------------------------------------------------------------------ state access
+  // Object pose in world (identity when the task has no object).
+  Eigen::Isometry3d X_WObject() const;
+  const FetchRobot& robot() const { return *robot_; }
+  FetchRobot& robot() { return *robot_; }
+  PhysicsWorld& world() { return *world_; }
+  // The current observation (also what reset() and step() return).
+  const rl::GoalObservation& observation() const { return result_.observation; }
+  // Everything to draw, for the renderer.
+  SceneSnapshot scene_snapshot() const;
+
+ private:
+  void build_scene(const std::string& urdf_path);
+  void fill_observation();
+
+  FetchTaskConfig config_;
+  rl::GoalEnvSpec spec_;
+  std::unique_ptr<PhysicsWorld> world_;
+  std::unique_ptr<FetchRobot> robot_;
+  BodyHandle object_;
+  std::mt19937_64 rng_;
+  // The state after setup, restored by every reset.
+  JointState initial_joints_;
+  Eigen::Isometry3d initial_object_pose_ = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d initial_gripper_xpos_ = Eigen::Vector3d::Zero();
+  double height_offset_ = 0.0;
+  Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
+  int elapsed_steps_ = 0;
+  rl::StepResult result_;
+};
+
+// The environment of a task id (see FetchTaskConfig::from_id).
+std::unique_ptr<FetchEnv> make_fetch_env(const std::string& id);
+
+// MuJoCo's rotations.mat2euler: the 'xyz' relative-frame Euler angles of a rotation matrix.
+Eigen::Vector3d mat2euler(const Eigen::Matrix3d& R);
+
+}  // namespace nsr::sim
