@@ -5,3 +5,8 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/env_step_bench.cpp")
   add_executable(env_step_bench env_step_bench.cpp)
   target_link_libraries(env_step_bench PRIVATE nsr_sim benchmark::benchmark)
 endif()
+# task_step_bench: env steps/s of the four tasks through FetchEnv (and VectorEnv), against MuJoCo.
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/task_step_bench.cpp")
+  add_executable(task_step_bench task_step_bench.cpp)
+  target_link_libraries(task_step_bench PRIVATE nsr_sim benchmark::benchmark)
+endif()

@@ -50,7 +50,7 @@ struct PushScene {
     X.translation().x() = 1.348 + offset(rng);
     X.translation().y() = 0.749 + offset(rng);
     world.set_body_pose(cube, X);
-    world.clear_contact_caches();
+    world.reset_collision_state();
   }
   PhysicsWorld world;
   FetchRobot robot;

@@ -5,10 +5,13 @@
 # nsr_cli: the commands
 # ---------------------------------------------------------------------------------------------
 add_library(nsr_cli STATIC
+  cli/action_file.cpp
   cli/app.cpp
   cli/arguments.cpp
+  cli/atomic_output_file.cpp
   cli/demo_command.cpp
   cli/fk_command.cpp
+  cli/rollout_command.cpp
 )
 target_include_directories(nsr_cli PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_features(nsr_cli PUBLIC cxx_std_20)

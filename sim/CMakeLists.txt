@@ -1,7 +1,9 @@
-# nsr_sim: URDF -> Bullet multibody, the world, end-effector control and (later) the Fetch tasks.
+# nsr_sim: URDF -> Bullet multibody, the world, end-effector control and the Fetch tasks.
 add_library(nsr_sim
   collision_filter.cpp
+  fetch_env.cpp
   fetch_robot.cpp
+  fetch_task.cpp
   joint_damping_forces.cpp
   joint_spring_damper_constraint.cpp
   mesh_library.cpp
@@ -10,12 +12,16 @@ add_library(nsr_sim
   soft_constraint.cpp
   soft_weld_constraint.cpp
   urdf_loader.cpp
+  scripted_policies.cpp
+  vector_env.cpp
 )
 target_include_directories(nsr_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(nsr_sim PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
 # TinyXML (libtinyxml-dev, urdfdom's own XML parser) reports where malformed XML breaks.
 find_library(TINYXML_LIBRARY tinyxml REQUIRED)
 target_link_libraries(nsr_sim
-  PUBLIC PkgConfig::BULLET Eigen3::Eigen
+  PUBLIC PkgConfig::BULLET Eigen3::Eigen nsr_rl
   PRIVATE ${urdfdom_LIBRARIES} assimp::assimp ${TINYXML_LIBRARY})
 target_include_directories(nsr_sim PRIVATE ${urdfdom_INCLUDE_DIRS})
+# VectorEnv's worker threads.
+target_link_libraries(nsr_sim PUBLIC Threads::Threads)

@@ -18,6 +18,8 @@ constexpr double kPuckRadius_m = 0.025;
 constexpr double kPuckHalfHeight_m = 0.02;
 constexpr double kMinObjectGripDistance_m = 0.1;
 constexpr double kMaxGoalHeightAboveTable_m = 0.45;
+constexpr double kTableContactStiffness_N_m = 1e6;
+constexpr double kTableContactDamping_N_s_m = 5000;
 const Eigen::Vector4d kTableColour{0.93, 0.93, 0.93, 1.0};
 const Eigen::Vector4d kFloorColour{0.2, 0.2, 0.2, 1.0};
 const Eigen::Vector4d kObjectColour{0.2, 0.2, 0.2, 1.0};
@@ -83,8 +85,7 @@ Eigen::Vector3d mat2euler(const Eigen::Matrix3d& R) {
 // Construction: scene and the benchmark's setup
 // ---------------------------------------------------------------------------------------------
 
-FetchEnv::FetchEnv(const FetchTaskConfig& config, const std::string& urdf_path)
-    : config_(config) {
+FetchEnv::FetchEnv(const FetchTaskConfig& config, const std::string& urdf_path) : config_(config) {
   spec_.id = config_.id;
   spec_.observation_size = config_.has_object ? 25 : 10;
   spec_.goal_size = 3;
@@ -124,6 +125,11 @@ void FetchEnv::build_scene(const std::string& urdf_path) {
   const TableGeometry table = table_of(config_.kind);
   SurfaceProperties table_surface;
   table_surface.sliding_friction = table.friction;
+  // MuJoCo's contacts are soft: the setup presses the fingertips 4.9 mm into the table (grip z
+  // 0.4136). A compliant table (1e6 N/m, 5000 N s/m) yields the same 4.9 mm under the weld's
+  // push, while a 2 kg object on it sinks 0.02 mm (docs/physics.md).
+  table_surface.contact_stiffness = kTableContactStiffness_N_m;
+  table_surface.contact_damping = kTableContactDamping_N_s_m;
   world_->add_static_box(table.centre, table.half_extents, table_surface);
 
   if (config_.has_object) {
@@ -175,13 +181,13 @@ const rl::GoalObservation& FetchEnv::reset(std::optional<std::uint64_t> seed,
     X_WO.translation().head<2>() = object_xy;
     world_->set_body_pose(object_, X_WO);
   }
-  world_->clear_contact_caches();
+  world_->reset_collision_state();
 
   // The goal: around the initial grip point; on the table for object tasks, and for
   // PickAndPlace in the air half of the time.
   const double t = config_.target_range_m;
-  Eigen::Vector3d goal = initial_gripper_xpos_ +
-                         Eigen::Vector3d(uniform(-t, t), uniform(-t, t), uniform(-t, t));
+  Eigen::Vector3d goal =
+      initial_gripper_xpos_ + Eigen::Vector3d(uniform(-t, t), uniform(-t, t), uniform(-t, t));
   if (config_.has_object) {
     goal += config_.target_offset;
     goal.z() = height_offset_;
@@ -232,7 +238,8 @@ void FetchEnv::fill_observation() {
     const Eigen::Isometry3d X_WO = world_->body_pose(object_);
     const Eigen::Vector3d object_pos = X_WO.translation();
     const Eigen::Vector3d object_rot = mat2euler(X_WO.linear());
-    const Eigen::Vector3d object_velp = world_->body_linear_velocity(object_) * kEnvDt_s - grip_velp;
+    const Eigen::Vector3d object_velp =
+        world_->body_linear_velocity(object_) * kEnvDt_s - grip_velp;
     const Eigen::Vector3d object_velr = world_->body_angular_velocity(object_) * kEnvDt_s;
     obs << grip_pos, object_pos, object_pos - grip_pos, gripper_state, object_rot, object_velp,
         object_velr, grip_velp, gripper_vel;
@@ -261,8 +268,7 @@ void FetchEnv::compute_reward(const Eigen::Ref<const Eigen::MatrixXd>& achieved,
                               Eigen::Ref<Eigen::VectorXd> rewards) const {
   if (achieved.rows() != 3 || desired.rows() != 3 || achieved.cols() != desired.cols() ||
       rewards.size() != achieved.cols())
-    throw std::invalid_argument(spec_.id +
-                                ": compute_reward expects 3 x N goals and N rewards");
+    throw std::invalid_argument(spec_.id + ": compute_reward expects 3 x N goals and N rewards");
   for (Eigen::Index i = 0; i < achieved.cols(); ++i)
     rewards(i) = compute_reward(Eigen::Vector3d(achieved.col(i)), Eigen::Vector3d(desired.col(i)));
 }
@@ -310,9 +316,9 @@ SceneSnapshot FetchEnv::scene_snapshot() const {
   const TableGeometry table = table_of(config_.kind);
   snapshot.visuals.push_back(box_visual("table", table.centre, table.half_extents, kTableColour));
   const FloorGeometry floor = floor_of(config_.kind);
-  snapshot.visuals.push_back(box_visual(
-      "floor", Eigen::Vector3d(floor.centre.x(), floor.centre.y(), -0.001),
-      Eigen::Vector3d(floor.half_size.x(), floor.half_size.y(), 0.001), kFloorColour));
+  snapshot.visuals.push_back(
+      box_visual("floor", Eigen::Vector3d(floor.centre.x(), floor.centre.y(), -0.001),
+                 Eigen::Vector3d(floor.half_size.x(), floor.half_size.y(), 0.001), kFloorColour));
   if (config_.has_object) {
     SceneVisual object;
     object.name = "object";

@@ -2,13 +2,12 @@
 // A Fetch task (Reach, Push, PickAndPlace, Slide) as a goal environment with the
 // Gymnasium-Robotics semantics: scene, setup, reset and goal sampling, observation, rewards.
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <random>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "rl/goal_env.h"
 #include "sim/fetch_robot.h"

@@ -6,9 +6,9 @@ namespace nsr::sim {
 
 FetchTaskConfig FetchTaskConfig::from_id(const std::string& id) {
   const std::string dense_suffix = "Dense";
-  const bool dense = id.size() > dense_suffix.size() &&
-                     id.compare(id.size() - dense_suffix.size(), dense_suffix.size(),
-                                dense_suffix) == 0;
+  const bool dense =
+      id.size() > dense_suffix.size() &&
+      id.compare(id.size() - dense_suffix.size(), dense_suffix.size(), dense_suffix) == 0;
   const std::string base = dense ? id.substr(0, id.size() - dense_suffix.size()) : id;
 
   // Per-task parameters (fetch-tasks.md section 1); base = (0.2869 + slide0, 0.2641 + slide1, 0).

@@ -17,7 +17,6 @@
 
 #include "sim/bullet_conversions.h"
 #include "sim/collision_filter.h"
-#include "sim/soft_contact_solver.h"
 
 namespace nsr::sim {
 
@@ -29,8 +28,7 @@ struct BulletWorldParts {
   btDefaultCollisionConfiguration configuration;
   btCollisionDispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
-  explicit BulletWorldParts(const WorldSettings& settings) : solver(settings.robot_contacts) {}
-  SoftContactSolver solver;
+  btMultiBodyConstraintSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
   CollisionFilter filter;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
@@ -66,7 +64,7 @@ void apply_surface(btCollisionObject& object, const SurfaceProperties& surface) 
 // ---------------------------------------------------------------------------------------------
 
 PhysicsWorld::PhysicsWorld(const WorldSettings& settings)
-    : settings_(settings), parts_(std::make_unique<BulletWorldParts>(settings)) {
+    : settings_(settings), parts_(std::make_unique<BulletWorldParts>()) {
   // Bullet keeps the combine rules in globals; every world of the project uses the max rule
   // (set once, so that worlds may be built on several threads).
   static std::once_flag combine_rules_installed;
@@ -182,10 +180,14 @@ Eigen::Vector3d PhysicsWorld::body_angular_velocity(BodyHandle body) const {
 
 void PhysicsWorld::set_body_pose(BodyHandle body, const Eigen::Isometry3d& X_WB) {
   btRigidBody& rigid = *parts_->bodies.at(body.index);
-  rigid.setWorldTransform(to_bullet(X_WB));
+  // setCenterOfMassTransform also refreshes the world inverse inertia, which would otherwise
+  // keep the previous orientation's until the next integration (a dependence on history).
+  rigid.setCenterOfMassTransform(to_bullet(X_WB));
   rigid.setInterpolationWorldTransform(rigid.getWorldTransform());
   rigid.setLinearVelocity(btVector3(0, 0, 0));
   rigid.setAngularVelocity(btVector3(0, 0, 0));
+  rigid.setInterpolationLinearVelocity(btVector3(0, 0, 0));
+  rigid.setInterpolationAngularVelocity(btVector3(0, 0, 0));
   rigid.clearForces();
 }
 
@@ -206,12 +208,33 @@ void PhysicsWorld::forget_collision_object(const btCollisionObject* object) {
   parts_->filter.forget(object);
 }
 
-void PhysicsWorld::clear_contact_caches() {
-  btCollisionObjectArray& objects = parts_->world.getCollisionObjectArray();
-  btOverlappingPairCache* pairs = parts_->world.getPairCache();
-  for (int i = 0; i < objects.size(); ++i)
-    if (objects[i]->getBroadphaseHandle() != nullptr)
-      pairs->cleanProxyFromPairs(objects[i]->getBroadphaseHandle(), &parts_->dispatcher);
+void PhysicsWorld::reset_collision_state() {
+  btMultiBodyDynamicsWorld& world = parts_->world;
+  // Every object with its filter, in the world's order.
+  struct Entry {
+    btCollisionObject* object;
+    int group;
+    int mask;
+  };
+  std::vector<Entry> entries;
+  btCollisionObjectArray& objects = world.getCollisionObjectArray();
+  for (int i = 0; i < objects.size(); ++i) {
+    const btBroadphaseProxy* proxy = objects[i]->getBroadphaseHandle();
+    entries.push_back({objects[i], proxy->m_collisionFilterGroup, proxy->m_collisionFilterMask});
+  }
+  for (auto it = entries.rbegin(); it != entries.rend(); ++it) {
+    if (btRigidBody* body = btRigidBody::upcast(it->object))
+      world.removeRigidBody(body);
+    else
+      world.removeCollisionObject(it->object);
+  }
+  parts_->broadphase.resetPool(&parts_->dispatcher);  // empty now: back to its initial state
+  for (const Entry& entry : entries) {
+    if (btRigidBody* body = btRigidBody::upcast(entry.object))
+      world.addRigidBody(body, entry.group, entry.mask);
+    else
+      world.addCollisionObject(entry.object, entry.group, entry.mask);
+  }
 }
 
 int PhysicsWorld::contact_point_count() const {

@@ -4,8 +4,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
-#include "sim/soft_constraint.h"
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,8 +36,6 @@ struct WorldSettings {
   // Start the robot's constraint rows (weld, servos, limits) from the previous substep's
   // impulses: they change little from one substep to the next, so fewer iterations are needed.
   bool warm_start_robot_constraints = true;
-  // MuJoCo's soft contact parameters for every contact of the robot (sim/soft_contact_solver).
-  SoftConstraintParameters robot_contacts{0.015, 1.0, 0.945, 0.97, 0.0055, 0.5, 2.0};
   // Contact error reduction (fraction of penetration removed per substep).
   double contact_erp = 0.2;
   // Penetration allowed before contacts push back (m).
@@ -52,7 +48,8 @@ struct SurfaceProperties {
   double torsional_friction_m = 0.0;  // Bullet's spinning friction
   double rolling_friction_m = 0.0;
   double restitution = 0.0;
-  // Soft contact (N/m, N s/m), as a spring-damper along the normal; 0: Bullet's hard contact.
+  // Compliant contact: a spring (N/m) and damper (N s/m) along the normal instead of Bullet's
+  // rigid contact (0: rigid). See docs/physics.md for the table's.
   double contact_stiffness = 0.0;
   double contact_damping = 0.0;
 };
@@ -106,9 +103,11 @@ class PhysicsWorld {
   void exclude_collision_pair(const btCollisionObject* a, const btCollisionObject* b);
   // Removes every exclusion involving `object` (call before destroying it).
   void forget_collision_object(const btCollisionObject* object);
-  // Forgets every cached contact (and its warm-start impulses), so that what follows a reset
-  // does not depend on what came before it.
-  void clear_contact_caches();
+  // Forgets every cached contact (and its warm-start impulses) and rebuilds the broadphase from
+  // scratch, objects in their original order, so that what follows a reset does not depend on
+  // what came before it, to the last bit (the broadphase tree's shape, which depends on its
+  // history, orders the contacts the solver visits).
+  void reset_collision_state();
   // Number of contact points found in the last substep (for benchmarks).
   int contact_point_count() const;
 

@@ -2,11 +2,10 @@
 // A read-only picture of the scene for the renderer: every visual with its geometry, world
 // pose and colour. The renderer needs nothing of Bullet.
 
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
+#include <vector>
 
 namespace nsr::sim {
 
@@ -14,14 +13,14 @@ namespace nsr::sim {
 struct SceneVisual {
   enum class Kind { kMesh, kBox, kCylinder, kSphere };
   Kind kind = Kind::kBox;
-  std::string mesh_path;                               // kMesh: file to load (once, by path)
-  Eigen::Vector3d scale = Eigen::Vector3d::Ones();     // kMesh: per-axis scale
+  std::string mesh_path;                                   // kMesh: file to load (once, by path)
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();         // kMesh: per-axis scale
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();  // kBox
-  double radius = 0.0;                                 // kCylinder, kSphere
-  double half_length = 0.0;                            // kCylinder, along its z
+  double radius = 0.0;                                     // kCylinder, kSphere
+  double half_length = 0.0;                                // kCylinder, along its z
   Eigen::Isometry3d X_WV = Eigen::Isometry3d::Identity();  // pose in world
   Eigen::Vector4d rgba{0.8, 0.8, 0.8, 1.0};
-  std::string name;                                    // e.g. "table", "object", a link name
+  std::string name;  // e.g. "table", "object", a link name
 };
 
 // The scene at one instant.

@@ -12,6 +12,7 @@
 #include "experiments/cli/arguments.h"
 #include "experiments/cli/demo_command.h"
 #include "experiments/cli/fk_command.h"
+#include "experiments/cli/rollout_command.h"
 
 namespace nsr::cli {
 namespace {
@@ -80,6 +81,8 @@ int run_nsr_unguarded(int argc, char** argv, std::ostream& out, std::ostream& er
   CLI::App* const fk = add_fk_command(app, fk_args);
   DemoArguments demo_args;
   CLI::App* const demo = add_demo_command(app, demo_args);
+  RolloutArguments rollout_args;
+  CLI::App* const rollout = add_rollout_command(app, rollout_args);
 
   // No command at all: the help, as a usage error.
   if (argc <= 1) {
@@ -114,6 +117,7 @@ int run_nsr_unguarded(int argc, char** argv, std::ostream& out, std::ostream& er
   try {
     if (fk->parsed()) return run_fk_command(fk_args, out);
     if (demo->parsed()) return run_demo_command(demo_args, out);
+    if (rollout->parsed()) return run_rollout_command(rollout_args, out, err);
     return report(err, prefix, "no command ran (see nsr --help)", kUsageExitCode);
   } catch (const UsageError& e) {
     return report(err, prefix, e.what(), kUsageExitCode);

@@ -18,3 +18,8 @@ nsr_add_sim_test(mesh_library_test mesh_library_test.cpp)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fetch_robot_test.cpp)
   nsr_add_sim_test(fetch_robot_test fetch_robot_test.cpp)
 endif()
+nsr_add_sim_test(scripted_policies_test scripted_policies_test.cpp)
+nsr_add_sim_test(vector_env_test vector_env_test.cpp)
+# The Fetch tasks as goal environments, and replays of MuJoCo's reference traces.
+nsr_add_sim_test(fetch_env_test fetch_env_test.cpp)
+nsr_add_sim_test(mujoco_trace_test mujoco_trace_test.cpp)

@@ -1,0 +1,44 @@
+// An output file that appears only when complete (see atomic_output_file.h).
+
+#include "experiments/cli/atomic_output_file.h"
+
+#include <unistd.h>
+
+#include <stdexcept>
+#include <system_error>
+
+namespace nsr::cli {
+
+AtomicOutputFile::AtomicOutputFile(const std::string& target) : target_(target) {
+  std::error_code ec;
+  if (target_.empty() || std::filesystem::is_directory(target_, ec)) {
+    throw std::runtime_error("cannot write '" + target + "': not a file name");
+  }
+  // Unique per process, in the same directory so that the rename stays on one file system.
+  temporary_ = target_;
+  temporary_ += ".tmp-" + std::to_string(::getpid());
+  stream_.open(temporary_, std::ios::binary | std::ios::trunc);
+  if (!stream_) throw std::runtime_error("cannot write '" + target + "'");
+}
+
+AtomicOutputFile::~AtomicOutputFile() {
+  if (committed_) return;
+  stream_.close();
+  std::error_code ec;
+  std::filesystem::remove(temporary_, ec);  // best effort; nothing to report from a destructor
+}
+
+void AtomicOutputFile::commit() {
+  stream_.flush();
+  const bool written = stream_.good();
+  stream_.close();
+  if (!written || stream_.fail()) {
+    throw std::runtime_error("cannot write '" + target_.string() + "': write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary_, target_, ec);
+  if (ec) throw std::runtime_error("cannot write '" + target_.string() + "': " + ec.message());
+  committed_ = true;
+}
+
+}  // namespace nsr::cli

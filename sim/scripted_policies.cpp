@@ -1,0 +1,371 @@
+#include "sim/scripted_policies.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace nsr::sim {
+namespace {
+
+// Observation slices (fetch-tasks.md section 3).
+Eigen::Vector3d grip_position(const rl::GoalObservation& o) { return o.observation.segment<3>(0); }
+Eigen::Vector3d object_position(const rl::GoalObservation& o) {
+  return o.observation.segment<3>(3);
+}
+Eigen::Vector3d object_relative_position(const rl::GoalObservation& o) {
+  return o.observation.segment<3>(6);
+}
+// World velocity of the object in metres per env step: object_velp is relative to the gripper.
+Eigen::Vector3d object_velocity_per_step(const rl::GoalObservation& o) {
+  return o.observation.segment<3>(14) + o.observation.segment<3>(20);
+}
+Eigen::Vector3d goal_position(const rl::GoalObservation& o) { return o.desired_goal.head<3>(); }
+
+void require_size(const rl::GoalObservation& o, Eigen::Index observation_size, const char* who) {
+  if (o.observation.size() < observation_size || o.desired_goal.size() < 3) {
+    throw std::invalid_argument(std::string(who) + ": observation of size " +
+                                std::to_string(o.observation.size()) + " (need " +
+                                std::to_string(observation_size) + ") or goal of size " +
+                                std::to_string(o.desired_goal.size()) + " (need 3)");
+  }
+}
+
+Eigen::Vector4d clipped(const Eigen::Vector3d& xyz, double gripper) {
+  Eigen::Vector4d a;
+  a << xyz, gripper;
+  return a.cwiseMax(-1.0).cwiseMin(1.0);
+}
+
+// Env step length (s) and the grip displacement per step of a unit action once the weld is
+// moving (reference-numbers: about 0.030-0.033 m per step for a full action).
+constexpr double kEnvStep_s = 0.04;
+constexpr double kTravelPerUnitAction_m = 0.03;
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// ReachPolicy
+// ---------------------------------------------------------------------------------------------
+
+Eigen::Vector4d ReachPolicy::act(const rl::GoalObservation& observation) {
+  require_size(observation, 3, "ReachPolicy");
+  return clipped(kGain * (goal_position(observation) - grip_position(observation)), 0.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// PickAndPlacePolicy
+// ---------------------------------------------------------------------------------------------
+
+Eigen::Vector4d PickAndPlacePolicy::act(const rl::GoalObservation& observation) {
+  require_size(observation, 9, "PickAndPlacePolicy");
+  const Eigen::Vector3d rel = object_relative_position(observation);
+  const Eigen::Vector3d above = rel + Eigen::Vector3d(0.0, 0.0, kApproachHeight_m);
+  const Eigen::Vector3d to_goal = goal_position(observation) - object_position(observation);
+
+  // The script's consecutive while loops: a phase whose condition no longer holds falls
+  // through to the next one with the same observation.
+  if (phase_ == Phase::kApproach && above.norm() < kApproachTolerance_m) phase_ = Phase::kGrasp;
+  if (phase_ == Phase::kGrasp && rel.norm() < kGraspTolerance_m) phase_ = Phase::kCarry;
+  if (phase_ == Phase::kCarry && to_goal.norm() < kCarryTolerance_m) phase_ = Phase::kHold;
+
+  switch (phase_) {
+    case Phase::kApproach:
+      return clipped(kGain * above, kOpenAction);
+    case Phase::kGrasp:
+      return clipped(kGain * rel, kCloseAction);
+    case Phase::kCarry:
+      return clipped(kGain * to_goal, kCloseAction);
+    case Phase::kHold:
+      break;
+  }
+  return clipped(Eigen::Vector3d::Zero(), kCloseAction);
+}
+
+// ---------------------------------------------------------------------------------------------
+// PushPolicy
+// ---------------------------------------------------------------------------------------------
+
+void PushPolicy::reset() {
+  pushing_ = false;
+  push_command_ = 0.0;
+  descending_ = false;
+  done_ = false;
+  integral_.setZero();
+  last_target_.setConstant(1e9);
+}
+
+Eigen::Matrix3d PushPolicy::object_rotation(const Eigen::Vector3d& object_rot) {
+  return (Eigen::AngleAxisd(object_rot.x(), Eigen::Vector3d::UnitX()) *
+          Eigen::AngleAxisd(object_rot.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(object_rot.z(), Eigen::Vector3d::UnitZ()))
+      .toRotationMatrix();
+}
+
+double PushPolicy::object_extent(const Eigen::Matrix3d& R_WObject, const Eigen::Vector2d& w) const {
+  const Eigen::Vector3d w3(w.x(), w.y(), 0.0);
+  const Params& p = params_;
+  if (p.shape == Shape::kBox) {
+    return p.object_half_size_m * std::abs(w3.dot(R_WObject.col(0))) +
+           p.object_half_size_m * std::abs(w3.dot(R_WObject.col(1))) +
+           p.object_half_height_m * std::abs(w3.dot(R_WObject.col(2)));
+  }
+  // Cylinder about its local z: radius across the axis, half-height along it.
+  const double c = std::abs(w3.dot(R_WObject.col(2)));
+  return p.object_half_size_m * std::sqrt(std::max(0.0, 1.0 - c * c)) + p.object_half_height_m * c;
+}
+
+double PushPolicy::finger_extent(const Eigen::Vector2d& w) const {
+  return params_.finger_half_x_m * std::abs(w.x()) + params_.finger_half_y_m * std::abs(w.y());
+}
+
+namespace {
+
+// The keep-out region of the grip point at push height, relative to the object centre: where
+// the closed fingers would overlap the object. It is the Minkowski sum of the two footprints,
+// kept as an intersection of slabs |n_k . p| <= h_k (h_k the sum of the two support values);
+// with the footprints' edge normals among the n_k it is exact, otherwise a slightly larger
+// convex outer bound.
+class KeepOut {
+ public:
+  void add(const Eigen::Vector2d& n, double h) {
+    if (count_ < kMax) {
+      n_[count_] = n;
+      h_[count_] = h;
+      ++count_;
+    }
+  }
+  bool contains(const Eigen::Vector2d& p, double margin) const {
+    for (int k = 0; k < count_; ++k) {
+      if (std::abs(n_[k].dot(p)) >= h_[k] + margin) return false;
+    }
+    return true;
+  }
+  // Distance from the centre to the boundary along the unit direction u.
+  double exit_distance(const Eigen::Vector2d& u) const {
+    double t = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < count_; ++k) {
+      const double c = std::abs(n_[k].dot(u));
+      if (c > 1e-9) t = std::min(t, h_[k] / c);
+    }
+    return t;
+  }
+  // Whether the segment a -> b passes through the region grown by `margin` (Liang-Barsky
+  // clipping against every slab).
+  bool segment_hits(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double margin) const {
+    double t0 = 0.0, t1 = 1.0;
+    const Eigen::Vector2d d = b - a;
+    for (int k = 0; k < count_; ++k) {
+      const double pa = n_[k].dot(a), pd = n_[k].dot(d), h = h_[k] + margin;
+      if (std::abs(pd) < 1e-12) {
+        if (std::abs(pa) >= h) return false;
+        continue;
+      }
+      double lo = (-h - pa) / pd, hi = (h - pa) / pd;
+      if (lo > hi) std::swap(lo, hi);
+      t0 = std::max(t0, lo);
+      t1 = std::min(t1, hi);
+      if (t0 > t1) return false;
+    }
+    return true;
+  }
+
+ private:
+  static constexpr int kMax = 24;
+  std::array<Eigen::Vector2d, kMax> n_;
+  std::array<double, kMax> h_{};
+  int count_ = 0;
+};
+
+}  // namespace
+
+Eigen::Vector4d PushPolicy::act(const rl::GoalObservation& observation) {
+  require_size(observation, 23, "PushPolicy");
+  const Params& p = params_;
+  const Eigen::Vector3d grip = grip_position(observation);
+  const Eigen::Vector3d object = object_position(observation);
+  const Eigen::Matrix3d R_WObject = object_rotation(observation.observation.segment<3>(11));
+  const Eigen::Vector3d goal = goal_position(observation);
+  const double grip_speed = observation.observation.segment<2>(20).norm();  // m per step
+
+  // The push line: object -> goal in the table plane.
+  const Eigen::Vector2d to_goal = goal.head<2>() - object.head<2>();
+  const double distance = to_goal.norm();
+  if (distance < p.done_radius_m) done_ = true;
+  if (done_ && distance > p.resume_radius_m) done_ = false;
+  if (done_ || distance < 1e-9) {
+    pushing_ = descending_ = false;
+    return Eigen::Vector4d::Zero();
+  }
+
+  // Slide: while the struck puck is still coasting, wait for it.
+  if (p.coast_deceleration_m_s2 > 0.0) {
+    const double speed_m_s = object_velocity_per_step(observation).head<2>().norm() / kEnvStep_s;
+    if (speed_m_s > 0.05 && !pushing_) return Eigen::Vector4d::Zero();
+  }
+
+  const Eigen::Vector2d u = to_goal / distance;  // along the line
+  const Eigen::Vector2d n(-u.y(), u.x());        // across it
+  const Eigen::Vector2d rel = grip.head<2>() - object.head<2>();
+  const double push_z = object.z() + p.push_height_m;
+  const double dz = push_z - grip.z();
+
+  // Where the fingers at push height would overlap the object.
+  KeepOut keep_out;
+  auto add_direction = [&](const Eigen::Vector2d& w) {
+    keep_out.add(w, object_extent(R_WObject, w) + finger_extent(w));
+  };
+  add_direction(Eigen::Vector2d::UnitX());
+  add_direction(Eigen::Vector2d::UnitY());
+  if (p.shape == Shape::kBox) {
+    // The edge normals of a box lying on a face: its two most horizontal axes.
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d axis = R_WObject.col(k).head<2>();
+      if (axis.norm() > 0.3) add_direction(axis.normalized());
+    }
+  }
+  for (int k = 0; k < 16; ++k) {
+    const double angle = std::numbers::pi * k / 16.0;
+    add_direction(Eigen::Vector2d(std::cos(angle), std::sin(angle)));
+  }
+  // Where the grip is when the fingers touch the object and push it along the line. A box is
+  // pushed from straight behind its centre. A round puck moves along the contact normal, so a
+  // flat finger face would push it along that face's normal: it is pushed with the fingers'
+  // corner on the line instead (unless the line is within a few degrees of a face normal).
+  Eigen::Vector2d contact_rel;
+  if (p.shape == Shape::kBox) {
+    contact_rel = -keep_out.exit_distance(-u) * u;
+  } else {
+    auto side = [](double c) { return std::abs(c) < 0.05 ? 0.0 : (c > 0 ? 1.0 : -1.0); };
+    const Eigen::Vector2d corner(p.finger_half_x_m * side(u.x()), p.finger_half_y_m * side(u.y()));
+    contact_rel = -object_extent(R_WObject, u) * u - corner;
+  }
+  const double contact = -contact_rel.dot(u);  // centre distance along the line
+  const Eigen::Vector2d offset = rel - contact_rel;
+  const double gap = -offset.dot(u);     // > 0: not yet touching
+  const double lateral = offset.dot(n);  // off the push line
+
+  // Start pushing from close behind the contact point, on the line, at push height; keep
+  // pushing while the gripper stays behind the object and near the line.
+  if (!pushing_) {
+    pushing_ = std::abs(lateral) < p.align_tolerance_m && gap > -0.004 &&
+               gap < p.standoff_margin_m + 0.02 && std::abs(dz) < 0.012;
+  } else {
+    pushing_ = std::abs(lateral) < p.lateral_limit_m && gap > -0.5 * contact &&
+               gap < p.standoff_margin_m + 0.04 && std::abs(dz) < 0.02;
+  }
+
+  if (!pushing_) push_command_ = 0.0;
+  if (pushing_) {
+    descending_ = false;
+    integral_.setZero();
+    last_target_.setConstant(1e9);
+    // Grip travel still to go: to where it ends when the object sits on the goal.
+    const double remaining = distance + gap;
+    double push = std::clamp(p.push_gain * remaining, 0.0, p.push_speed_max);
+    if (p.coast_deceleration_m_s2 > 0.0) {
+      // Slide: creep into contact (a fast impact would bounce the puck away at an uncontrolled
+      // speed), then carry the puck, speeding up, and let go once it moves fast enough to coast
+      // the rest of the way: v = sqrt(2 a d).
+      const double v_object = object_velocity_per_step(observation).head<2>().dot(u) / kEnvStep_s;
+      const double v_needed = std::sqrt(2.0 * p.coast_deceleration_m_s2 * distance);
+      if (gap > 0.004 && v_object < 0.05) {
+        push = p.creep_speed;
+      } else if (v_object >= p.release_fraction * v_needed) {
+        pushing_ = false;  // let go: stop here and wait while the puck coasts
+        push_command_ = 0.0;
+        return Eigen::Vector4d::Zero();
+      } else {
+        // Speed up gradually, so that the puck stays on the fingers instead of being kicked,
+        // and never beyond the release speed.
+        push = std::min({p.push_speed_max, std::max(push_command_, p.creep_speed) + p.push_ramp,
+                         v_needed / p.kick_factor * kEnvStep_s / kTravelPerUnitAction_m});
+      }
+      push_command_ = push;
+    }
+    const Eigen::Vector2d xy = push * u - p.lateral_gain * lateral * n;
+    return clipped(Eigen::Vector3d(xy.x(), xy.y(), p.travel_gain * dz), 0.0);
+  }
+
+  // Go to the staging point behind the contact point, at push height when the straight way
+  // there stays clear of the object, above it otherwise.
+  const Eigen::Vector2d staging_rel = contact_rel - p.standoff_margin_m * u;
+  const Eigen::Vector2d staging = object.head<2>() + staging_rel;
+  const double safe_z = object.z() + p.safe_height_m;
+  const bool high = grip.z() > safe_z - 0.01;
+  const double to_staging = (staging_rel - rel).norm();
+  const bool over_object = keep_out.contains(rel, 0.002);
+  // Descend over the staging point, or (near full stretch, where the arm cannot quite get there)
+  // over any point close to it that is behind the object and clear of it.
+  if (!descending_ && high) {
+    const bool stuck_close = to_staging < 0.025 && grip_speed < 0.002 && rel.dot(u) < 0.0 &&
+                             std::abs(lateral) < p.align_tolerance_m &&
+                             !keep_out.contains(rel, 0.004);
+    descending_ = to_staging < 0.01 || stuck_close;
+  }
+  if (descending_ && (over_object || to_staging > 0.04)) descending_ = false;
+
+  Eigen::Vector3d target;
+  if (descending_) {
+    target << staging, push_z;
+  } else if (!high && !over_object &&
+             !keep_out.segment_hits(rel, staging_rel, p.clearance_margin_m)) {
+    target << staging, push_z;  // go there at push height
+  } else if (high) {
+    target << staging, safe_z;  // travel above the object
+  } else {
+    // Rise first, moving away from the object while rising when close to it.
+    target << grip.head<2>(), safe_z + 0.01;
+    const double r = rel.norm();
+    const double clear = contact + p.clearance_margin_m;
+    if (r > 1e-9 && r < clear) target.head<2>() += (clear - r) * rel / r;
+  }
+  // PI control in xy (the integral restarts whenever the target jumps), P in z.
+  if ((target.head<2>() - last_target_.head<2>()).norm() > 0.01) integral_.setZero();
+  last_target_ = target;
+  const Eigen::Vector2d error = target.head<2>() - grip.head<2>();
+  if (error.norm() < p.integral_zone_m) integral_ += error;  // no wind-up on long moves
+  const double limit = 1.0 / std::max(p.travel_integral_gain, 1e-9);
+  integral_ = integral_.cwiseMax(-limit).cwiseMin(limit);
+  Eigen::Vector3d command = p.travel_gain * (target - grip);
+  command.head<2>() += p.travel_integral_gain * integral_;
+  // Lower gently so that the arm keeps its reach while it descends.
+  if (descending_) command.z() = std::max(command.z(), -p.descent_speed_max);
+  return clipped(command, 0.0);
+}
+
+PushPolicy::Params slide_push_params() {
+  PushPolicy::Params p;
+  p.shape = PushPolicy::Shape::kCylinder;
+  p.object_half_size_m = 0.025;  // puck radius
+  p.object_half_height_m = 0.02;
+  p.push_height_m = 0.004;
+  p.safe_height_m = 0.05;  // the puck is 4 cm tall
+  p.done_radius_m = 0.03;
+  p.resume_radius_m = 0.045;
+  p.coast_deceleration_m_s2 = 0.95;  // friction 0.1 on the Slide table (tuned with kick)
+  p.kick_factor = 1.15;              // the accelerating fingers kick the puck ahead
+  p.align_tolerance_m = 0.003;       // a round puck pushed off-centre veers away
+  p.lateral_limit_m = 0.012;
+  return p;
+}
+
+std::unique_ptr<ScriptedPolicy> make_scripted_policy(FetchTaskKind kind) {
+  switch (kind) {
+    case FetchTaskKind::kReach:
+      return std::make_unique<ReachPolicy>();
+    case FetchTaskKind::kPush:
+      return std::make_unique<PushPolicy>();
+    case FetchTaskKind::kPickAndPlace:
+      return std::make_unique<PickAndPlacePolicy>();
+    case FetchTaskKind::kSlide:
+      return std::make_unique<PushPolicy>(slide_push_params());
+  }
+  throw std::invalid_argument("make_scripted_policy: unknown task kind");
+}
+
+}  // namespace nsr::sim
