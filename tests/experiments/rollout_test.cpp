@@ -16,6 +16,7 @@
 
 #include "experiments/cli/app.h"
 #include "experiments/cli/rollout_command.h"
+#include "tests/experiments/run_in_process.h"
 
 namespace nsr::cli {
 namespace {
@@ -26,28 +27,8 @@ namespace fs = std::filesystem;
 // Helpers
 // ---------------------------------------------------------------------------------------------
 
-// What one run of nsr produced.
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-// Runs `nsr args...` in-process.
-RunResult run(const std::vector<std::string>& args) {
-  std::vector<std::string> storage{"nsr"};
-  storage.insert(storage.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& arg : storage) argv.push_back(arg.data());
-  argv.push_back(nullptr);
-  std::ostringstream out;
-  std::ostringstream err;
-  RunResult result;
-  result.exit_code = run_nsr(static_cast<int>(storage.size()), argv.data(), out, err);
-  result.out = out.str();
-  result.err = err.str();
-  return result;
-}
+using test_support::run;
+using test_support::RunResult;
 
 // True when `text` is exactly one line ending in a line break.
 bool is_one_line(const std::string& text) {
