@@ -8,11 +8,14 @@ add_library(nsr_sim
   joint_spring_damper_constraint.cpp
   mesh_library.cpp
   physics_world.cpp
+  pick_and_place_policy.cpp
+  push_policy.cpp
+  reach_policy.cpp
   robot_model.cpp
+  scripted_policy.cpp
   soft_constraint.cpp
   soft_weld_constraint.cpp
   urdf_loader.cpp
-  scripted_policies.cpp
   vector_env.cpp
 )
 target_include_directories(nsr_sim PUBLIC ${PROJECT_SOURCE_DIR})

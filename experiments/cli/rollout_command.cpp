@@ -24,7 +24,7 @@
 #include "rl/goal_env.h"
 #include "sim/fetch_env.h"
 #include "sim/fetch_task.h"
-#include "sim/scripted_policies.h"
+#include "sim/scripted_policy.h"
 
 namespace nsr::cli {
 namespace {

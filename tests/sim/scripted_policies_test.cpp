@@ -2,8 +2,6 @@
 // (reference-numbers.md section 6: MuJoCo gives Reach 100 %, PickAndPlace 95.5 % with the
 // OpenAI script; random actions 0.7-4 % at the final step).
 
-#include "sim/scripted_policies.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -18,6 +16,10 @@
 #include <vector>
 
 #include "sim/fetch_env.h"
+#include "sim/pick_and_place_policy.h"
+#include "sim/push_policy.h"
+#include "sim/reach_policy.h"
+#include "sim/scripted_policy.h"
 
 namespace nsr::sim {
 namespace {

@@ -1,4 +1,4 @@
-#include "sim/scripted_policies.h"
+#include "sim/push_policy.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -6,39 +6,15 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <stdexcept>
-#include <string>
+
+#include "sim/policy_observation.h"
 
 namespace nsr::sim {
 namespace {
 
-// Observation slices (fetch-tasks.md section 3).
-Eigen::Vector3d grip_position(const rl::GoalObservation& o) { return o.observation.segment<3>(0); }
-Eigen::Vector3d object_position(const rl::GoalObservation& o) {
-  return o.observation.segment<3>(3);
-}
-Eigen::Vector3d object_relative_position(const rl::GoalObservation& o) {
-  return o.observation.segment<3>(6);
-}
 // World velocity of the object in metres per env step: object_velp is relative to the gripper.
 Eigen::Vector3d object_velocity_per_step(const rl::GoalObservation& o) {
   return o.observation.segment<3>(14) + o.observation.segment<3>(20);
-}
-Eigen::Vector3d goal_position(const rl::GoalObservation& o) { return o.desired_goal.head<3>(); }
-
-void require_size(const rl::GoalObservation& o, Eigen::Index observation_size, const char* who) {
-  if (o.observation.size() < observation_size || o.desired_goal.size() < 3) {
-    throw std::invalid_argument(std::string(who) + ": observation of size " +
-                                std::to_string(o.observation.size()) + " (need " +
-                                std::to_string(observation_size) + ") or goal of size " +
-                                std::to_string(o.desired_goal.size()) + " (need 3)");
-  }
-}
-
-Eigen::Vector4d clipped(const Eigen::Vector3d& xyz, double gripper) {
-  Eigen::Vector4d a;
-  a << xyz, gripper;
-  return a.cwiseMax(-1.0).cwiseMin(1.0);
 }
 
 // Env step length (s) and the grip displacement per step of a unit action once the weld is
@@ -47,44 +23,6 @@ constexpr double kEnvStep_s = 0.04;
 constexpr double kTravelPerUnitAction_m = 0.03;
 
 }  // namespace
-
-// ---------------------------------------------------------------------------------------------
-// ReachPolicy
-// ---------------------------------------------------------------------------------------------
-
-Eigen::Vector4d ReachPolicy::act(const rl::GoalObservation& observation) {
-  require_size(observation, 3, "ReachPolicy");
-  return clipped(kGain * (goal_position(observation) - grip_position(observation)), 0.0);
-}
-
-// ---------------------------------------------------------------------------------------------
-// PickAndPlacePolicy
-// ---------------------------------------------------------------------------------------------
-
-Eigen::Vector4d PickAndPlacePolicy::act(const rl::GoalObservation& observation) {
-  require_size(observation, 9, "PickAndPlacePolicy");
-  const Eigen::Vector3d rel = object_relative_position(observation);
-  const Eigen::Vector3d above = rel + Eigen::Vector3d(0.0, 0.0, kApproachHeight_m);
-  const Eigen::Vector3d to_goal = goal_position(observation) - object_position(observation);
-
-  // The script's consecutive while loops: a phase whose condition no longer holds falls
-  // through to the next one with the same observation.
-  if (phase_ == Phase::kApproach && above.norm() < kApproachTolerance_m) phase_ = Phase::kGrasp;
-  if (phase_ == Phase::kGrasp && rel.norm() < kGraspTolerance_m) phase_ = Phase::kCarry;
-  if (phase_ == Phase::kCarry && to_goal.norm() < kCarryTolerance_m) phase_ = Phase::kHold;
-
-  switch (phase_) {
-    case Phase::kApproach:
-      return clipped(kGain * above, kOpenAction);
-    case Phase::kGrasp:
-      return clipped(kGain * rel, kCloseAction);
-    case Phase::kCarry:
-      return clipped(kGain * to_goal, kCloseAction);
-    case Phase::kHold:
-      break;
-  }
-  return clipped(Eigen::Vector3d::Zero(), kCloseAction);
-}
 
 // ---------------------------------------------------------------------------------------------
 // PushPolicy
@@ -352,20 +290,6 @@ PushPolicy::Params slide_push_params() {
   p.align_tolerance_m = 0.003;       // a round puck pushed off-centre veers away
   p.lateral_limit_m = 0.012;
   return p;
-}
-
-std::unique_ptr<ScriptedPolicy> make_scripted_policy(FetchTaskKind kind) {
-  switch (kind) {
-    case FetchTaskKind::kReach:
-      return std::make_unique<ReachPolicy>();
-    case FetchTaskKind::kPush:
-      return std::make_unique<PushPolicy>();
-    case FetchTaskKind::kPickAndPlace:
-      return std::make_unique<PickAndPlacePolicy>();
-    case FetchTaskKind::kSlide:
-      return std::make_unique<PushPolicy>(slide_push_params());
-  }
-  throw std::invalid_argument("make_scripted_policy: unknown task kind");
 }
 
 }  // namespace nsr::sim

@@ -1,71 +1,12 @@
 #pragma once
-// Scripted controllers for the Fetch tasks: each maps the current goal observation (the layout
-// of fetch-tasks.md section 3) to a 4-D action in [-1, 1]. They serve as baselines, as
-// demonstrations and as end-to-end checks that the tasks are solvable in this simulator.
-//
-// Observation layout read here:
-//   object tasks (25-D): grip_pos 0:3, object_pos 3:6, object_rel_pos 6:9, gripper_state 9:11,
-//                        object_rot 11:14, object_velp 14:17 (relative to the gripper, per step),
-//                        object_velr 17:20, grip_velp 20:23 (per step), gripper_vel 23:25;
-//   Reach (10-D):        grip_pos 0:3, gripper_state 3:5, grip_velp 5:8, gripper_vel 8:10.
+// The scripted pusher of FetchPush and FetchSlide (see sim/scripted_policy.h).
 
 #include <Eigen/Core>
-#include <memory>
 
 #include "rl/goal_env.h"
-#include "sim/fetch_task.h"
+#include "sim/scripted_policy.h"
 
 namespace nsr::sim {
-
-// A policy that acts from the current observation alone (plus its own episode state).
-class ScriptedPolicy {
- public:
-  virtual ~ScriptedPolicy() = default;
-  // Forgets the episode state; call after every env reset.
-  virtual void reset() {}
-  // The action for the current observation, each component in [-1, 1].
-  virtual Eigen::Vector4d act(const rl::GoalObservation& observation) = 0;
-};
-
-// ---------------------------------------------------------------------------------------------
-// FetchReach: proportional control, a[0:3] = 10 (goal - grip), a[3] = 0.
-// ---------------------------------------------------------------------------------------------
-class ReachPolicy : public ScriptedPolicy {
- public:
-  static constexpr double kGain = 10.0;
-  Eigen::Vector4d act(const rl::GoalObservation& observation) override;
-};
-
-// ---------------------------------------------------------------------------------------------
-// FetchPickAndPlace: the OpenAI demonstration script (reference-numbers.md section 6), phases
-// in order and never going back:
-//   1. approach: a[0:3] = 6 (object_rel_pos + (0, 0, 0.03)), a[3] = +0.05, until that vector
-//      is shorter than 0.005;
-//   2. descend and grasp: a[0:3] = 6 object_rel_pos, a[3] = -0.005, until |object_rel_pos| <
-//      0.005;
-//   3. carry: a[0:3] = 6 (goal - object_pos), a[3] = -0.005, until |goal - object_pos| < 0.01;
-//   4. hold: a[0:3] = 0, a[3] = -0.005.
-// A phase whose end condition already holds is left in the same step (as the script's while
-// loops do), so one observation can pass through several phases.
-// ---------------------------------------------------------------------------------------------
-class PickAndPlacePolicy : public ScriptedPolicy {
- public:
-  enum class Phase { kApproach, kGrasp, kCarry, kHold };
-  static constexpr double kGain = 6.0;
-  static constexpr double kApproachHeight_m = 0.03;
-  static constexpr double kApproachTolerance_m = 0.005;
-  static constexpr double kGraspTolerance_m = 0.005;
-  static constexpr double kCarryTolerance_m = 0.01;
-  static constexpr double kOpenAction = 0.05;
-  static constexpr double kCloseAction = -0.005;
-
-  void reset() override { phase_ = Phase::kApproach; }
-  Eigen::Vector4d act(const rl::GoalObservation& observation) override;
-  Phase phase() const { return phase_; }
-
- private:
-  Phase phase_ = Phase::kApproach;
-};
 
 // ---------------------------------------------------------------------------------------------
 // FetchPush (blocked gripper): a re-planning pusher. Every step it takes the line from the
@@ -93,9 +34,11 @@ class PickAndPlacePolicy : public ScriptedPolicy {
 // ---------------------------------------------------------------------------------------------
 class PushPolicy : public ScriptedPolicy {
  public:
+  // The object's shape: a box (the Push cube) or an upright cylinder (the Slide puck).
   enum class Shape { kBox, kCylinder };
+  // The object's geometry and the pusher's tuning (defaults: the Push cube).
   struct Params {
-    Shape shape = Shape::kBox;
+    Shape shape = Shape::kBox;            // the object's shape
     double object_half_size_m = 0.025;    // the cube's half-size / the puck's radius
     double object_half_height_m = 0.025;  // the cube's half-size / the puck's half-height
     double finger_half_x_m = 0.0135;      // closed fingers' footprint: half-extents along world
@@ -125,11 +68,17 @@ class PushPolicy : public ScriptedPolicy {
     double kick_factor = 1.0;        // Slide: puck speed / gripper speed when carried
   };
 
+  // The pusher of FetchPush (default Params).
   PushPolicy() : PushPolicy(Params{}) {}
+  // A pusher with the given parameters (e.g. slide_push_params()).
   explicit PushPolicy(const Params& params) : params_(params) {}
+  // Clears the push, descent, done and integral state.
   void reset() override;
+  // Re-plans from the observation: push, travel to the staging point, or hold.
   Eigen::Vector4d act(const rl::GoalObservation& observation) override;
+  // The parameters it was made with.
   const Params& params() const { return params_; }
+  // Whether the last act() pushed along the line.
   bool pushing() const { return pushing_; }
 
   // The object's rotation from the observation's object_rot: MuJoCo's mat2euler angles, whose
@@ -141,11 +90,11 @@ class PushPolicy : public ScriptedPolicy {
   double finger_extent(const Eigen::Vector2d& w) const;
 
  private:
-  Params params_;
-  bool pushing_ = false;
+  Params params_;              // geometry and tuning
+  bool pushing_ = false;       // pushing along the line (else travelling)
   bool descending_ = false;    // lowering the gripper onto the staging point
   double push_command_ = 0.0;  // Slide: the last action along the line while carrying
-  bool done_ = false;
+  bool done_ = false;          // object within done_radius_m: holding until resume_radius_m
   // Integral of the travel error (xy) and the travel target it belongs to.
   Eigen::Vector2d integral_ = Eigen::Vector2d::Zero();
   Eigen::Vector3d last_target_ = Eigen::Vector3d::Constant(1e9);
@@ -154,9 +103,5 @@ class PushPolicy : public ScriptedPolicy {
 // The parameters of the pusher for FetchSlide: a puck, released to coast on the low-friction
 // table (tuned on this simulator: about 50 % final-step success over seeds 0..99).
 PushPolicy::Params slide_push_params();
-
-// The scripted policy of a task: Reach -> ReachPolicy, Push -> PushPolicy, PickAndPlace ->
-// PickAndPlacePolicy, Slide -> PushPolicy(slide_push_params()).
-std::unique_ptr<ScriptedPolicy> make_scripted_policy(FetchTaskKind kind);
 
 }  // namespace nsr::sim
