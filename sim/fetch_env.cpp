@@ -18,8 +18,8 @@ constexpr double kPuckRadius_m = 0.025;
 constexpr double kPuckHalfHeight_m = 0.02;
 constexpr double kMinObjectGripDistance_m = 0.1;
 constexpr double kMaxGoalHeightAboveTable_m = 0.45;
-constexpr double kTableContactStiffness_N_m = 1e6;
-constexpr double kTableContactDamping_N_s_m = 5000;
+constexpr double kTableContactStiffness_N_m = 2e6;
+constexpr double kTableContactDamping_N_s_m = 7000;
 const Eigen::Vector4d kTableColour{0.93, 0.93, 0.93, 1.0};
 const Eigen::Vector4d kFloorColour{0.2, 0.2, 0.2, 1.0};
 const Eigen::Vector4d kObjectColour{0.2, 0.2, 0.2, 1.0};
@@ -126,8 +126,8 @@ void FetchEnv::build_scene(const std::string& urdf_path) {
   SurfaceProperties table_surface;
   table_surface.sliding_friction = table.friction;
   // MuJoCo's contacts are soft: the setup presses the fingertips 4.9 mm into the table (grip z
-  // 0.4136). A compliant table (1e6 N/m, 5000 N s/m) yields the same 4.9 mm under the weld's
-  // push, while a 2 kg object on it sinks 0.02 mm (docs/physics.md).
+  // 0.4136). A compliant table (2e6 N/m, 7000 N s/m) yields the same under the weld's push,
+  // while a 2 kg object on it sinks 0.01 mm (docs/physics.md).
   table_surface.contact_stiffness = kTableContactStiffness_N_m;
   table_surface.contact_damping = kTableContactDamping_N_s_m;
   world_->add_static_box(table.centre, table.half_extents, table_surface);

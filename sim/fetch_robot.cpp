@@ -27,6 +27,9 @@ constexpr SoftConstraintParameters kWeldParameters{0.02, 1.0, 0.9, 0.95, 0.001, 
 // Sliding friction 1 everywhere on the robot; the fingers add torsional friction 0.05 m.
 constexpr double kRobotFriction = 1.0;
 constexpr double kFingerTorsionalFriction = 0.05;
+// The MJCF's finger mass properties.
+constexpr double kBenchmarkFingerMass_kg = 4.0;
+constexpr double kBenchmarkFingerInertia_kg_m2 = 0.1;
 
 UrdfLoadOptions fetch_load_options(const FetchRobotOptions& options) {
   UrdfLoadOptions load;
@@ -48,6 +51,15 @@ UrdfLoadOptions fetch_load_options(const FetchRobotOptions& options) {
     for (std::size_t i = 0; i < kFetchArmLinkNames.size(); ++i)
       for (std::size_t j = i + 1; j < kFetchArmLinkNames.size(); ++j)
         load.excluded_collision_pairs.emplace_back(kFetchArmLinkNames[i], kFetchArmLinkNames[j]);
+  // The benchmark's fingers (MJCF): 4 kg each, CoM (-0.01, 0, 0), inertia 0.1 (the URDF has
+  // the real robot's 0.08 kg). Their weight and inertia shape the arm's response: with them the
+  // reference Reach trace is followed to 0.3 mm on average instead of 3.7 mm.
+  InertialOverride finger_inertial;
+  finger_inertial.mass_kg = kBenchmarkFingerMass_kg;
+  finger_inertial.p_LC = Eigen::Vector3d(-0.01, 0.0, 0.0);
+  finger_inertial.I_C = kBenchmarkFingerInertia_kg_m2 * Eigen::Matrix3d::Identity();
+  load.inertial_overrides["r_gripper_finger_link"] = finger_inertial;
+  load.inertial_overrides["l_gripper_finger_link"] = finger_inertial;
   load.default_surface.sliding_friction = kRobotFriction;
   SurfaceProperties finger;
   finger.sliding_friction = kRobotFriction;

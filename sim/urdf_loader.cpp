@@ -236,7 +236,14 @@ void Loader::add_link_contents(const urdf::Link& link, int body_index,
   const int frame_slot = static_cast<int>(body.frames.size());
   body.frames.emplace_back(link.name, X_LF);
 
-  if (link.inertial) {
+  if (auto override_it = options_.inertial_overrides.find(link.name);
+      override_it != options_.inertial_overrides.end()) {
+    const InertialOverride& inertial = override_it->second;
+    if (!(inertial.mass_kg > 0.0)) fail(element, "non-positive mass in the inertial override");
+    const Eigen::Matrix3d R = X_LF.linear();
+    body.mass_properties.add(inertial.mass_kg, X_LF * inertial.p_LC,
+                             R * inertial.I_C * R.transpose());
+  } else if (link.inertial) {
     const urdf::Inertial& inertial = *link.inertial;
     if (!(inertial.mass > 0.0)) {
       std::ostringstream value;

@@ -24,6 +24,13 @@ namespace nsr::sim {
 
 class MeshLibrary;
 
+// A link's mass properties replacing the URDF's <inertial> (see UrdfLoadOptions).
+struct InertialOverride {
+  double mass_kg = 0.0;
+  Eigen::Vector3d p_LC = Eigen::Vector3d::Zero();  // centre of mass in the link frame
+  Eigen::Matrix3d I_C = Eigen::Matrix3d::Zero();   // inertia about it, link axes (kg m^2)
+};
+
 // How to load a URDF.
 struct UrdfLoadOptions {
   // Pose of the root link in world; the root is fixed there.
@@ -33,6 +40,9 @@ struct UrdfLoadOptions {
   // Rotor inertia (armature, kg m^2) added about a revolute joint's axis to its child body, as
   // MuJoCo's joint armature (approximated: Bullet has none; see docs/physics.md).
   std::map<std::string, double> joint_armature;
+  // Mass properties used instead of the URDF's for the named links (a simulation model may
+  // differ from the robot description, as the benchmark's fingers do).
+  std::map<std::string, InertialOverride> inertial_overrides;
   // Pairs of link names that never collide (besides parent-child pairs, which never do).
   std::vector<std::pair<std::string, std::string>> excluded_collision_pairs;
   // Whether non-adjacent bodies of the robot collide with each other.
