@@ -705,6 +705,36 @@ TEST(UrdfLoaderTest, MergedMassPropertiesThroughLockedJoint) {
       1e-9);
 }
 
+// An inertial override replaces the URDF's <inertial>: mass, centre of mass and moments are the
+// override's; a non-positive override mass is an error naming the link.
+TEST(UrdfLoaderTest, InertialOverrideReplacesUrdfInertial) {
+  PhysicsWorld world;
+  MeshLibrary meshes;
+  UrdfLoadOptions options;
+  InertialOverride heavy;
+  heavy.mass_kg = 4.0;
+  heavy.p_LC = Eigen::Vector3d(0.0, 0.0, 0.2);
+  heavy.I_C = Eigen::Vector3d(0.1, 0.2, 0.3).asDiagonal();
+  options.inertial_overrides = {{"rotor", heavy}};
+  const auto model = load_urdf(urdf_fixture("armature.urdf"), world, meshes, options);
+  const int link = model->joints()[model->joint_index("spin")].bullet_link;
+  EXPECT_DOUBLE_EQ(model->multibody().getLinkMass(link), 4.0);
+  EXPECT_LE((sorted(model->multibody().getLinkInertia(link)) - Eigen::Vector3d(0.1, 0.2, 0.3))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-12);
+  // Bullet's link frame is the centre of mass: 0.2 m up the rotor frame.
+  const int rotor = model->frame_index("rotor");
+  EXPECT_LE((model->frames()[rotor].X_IF.translation() - Eigen::Vector3d(0, 0, -0.2)).norm(),
+            1e-12);
+
+  UrdfLoadOptions massless;
+  massless.inertial_overrides = {{"rotor", InertialOverride{}}};
+  const std::string message = load_error(urdf_fixture("armature.urdf"), massless);
+  EXPECT_THAT(message, HasSubstr("armature.urdf"));
+  EXPECT_THAT(message, HasSubstr("rotor"));
+}
+
 // Armature adds exactly its value to the moment about a revolute joint's axis (here z, a
 // principal axis), and nothing to the other moments or to the mass.
 TEST(UrdfLoaderTest, ArmatureAddsToMomentAboutJointAxis) {
