@@ -65,6 +65,9 @@ class FetchEnv : public rl::GoalEnv {
   PhysicsWorld& world() { return *world_; }
   // The current observation (also what reset() and step() return).
   const rl::GoalObservation& observation() const { return result_.observation; }
+  // The result of the last step, or after a reset the reset state's (reward and success of the
+  // initial state, not terminated, not truncated).
+  const rl::StepResult& result() const { return result_; }
   // Everything to draw, for the renderer.
   SceneSnapshot scene_snapshot() const;
 

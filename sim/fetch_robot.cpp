@@ -175,14 +175,23 @@ Eigen::Vector2d FetchRobot::finger_velocities() const {
           model_->joint_velocity(finger_joint_indices_[1])};
 }
 
+namespace {
+
+// A weld target at p_WT with the fixed downward orientation.
+Eigen::Isometry3d downward_target(const Eigen::Vector3d& p_WT) {
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.linear() = FetchRobot::gripper_down_orientation().toRotationMatrix();
+  X_WT.translation() = p_WT;
+  return X_WT;
+}
+
+}  // namespace
+
 void FetchRobot::restore(const JointState& state) {
   model_->set_joint_state(state);
   model_->clear_warm_start();
   clear_applied_impulses(*weld_);
-  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
-  X_WT.linear() = gripper_down_orientation().toRotationMatrix();
-  X_WT.translation() = X_WGripper().translation();
-  weld_->set_target(X_WT);
+  weld_->set_target(downward_target(X_WGripper().translation()));
   if (finger_drive_) {
     clear_applied_impulses(*finger_drive_);
     for (int f = 0; f < 2; ++f)
@@ -195,9 +204,8 @@ void FetchRobot::restore(const JointState& state) {
 // ---------------------------------------------------------------------------------------------
 
 void FetchRobot::setup(double gripper_extra_height_m, std::optional<double> approach_height_m) {
-  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
-  X_WT.linear() = gripper_down_orientation().toRotationMatrix();
-  X_WT.translation() = p_WGrip() + Eigen::Vector3d(-0.498, 0.005, -0.431 + gripper_extra_height_m);
+  const Eigen::Isometry3d X_WT =
+      downward_target(p_WGrip() + Eigen::Vector3d(-0.498, 0.005, -0.431 + gripper_extra_height_m));
   if (finger_drive_)
     for (int f = 0; f < 2; ++f) finger_drive_->drive(f).target_position = 0.0;
   const int substeps = 10 * kSubstepsPerEnvStep;
@@ -217,10 +225,7 @@ void FetchRobot::setup(double gripper_extra_height_m, std::optional<double> appr
 void FetchRobot::set_action(const Eigen::Vector4d& action) {
   const Eigen::Vector4d a = action.cwiseMax(-1.0).cwiseMin(1.0);
   // Re-anchor the weld at the gripper's current pose, then offset it (never accumulate).
-  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
-  X_WT.linear() = gripper_down_orientation().toRotationMatrix();
-  X_WT.translation() = X_WGripper().translation() + kActionScale_m * a.head<3>();
-  weld_->set_target(X_WT);
+  weld_->set_target(downward_target(X_WGripper().translation() + kActionScale_m * a.head<3>()));
   // As MuJoCo: the control is clipped to [0, 0.2]; the joint limit [0, 0.05] stops the finger.
   if (options_.block_gripper) return;
   for (int f = 0; f < 2; ++f) {

@@ -79,7 +79,6 @@ PhysicsWorld::PhysicsWorld(const WorldSettings& settings)
   world.getPairCache()->setOverlapFilterCallback(&parts_->filter);
   btContactSolverInfo& info = world.getSolverInfo();
   info.m_numIterations = settings_.solver_iterations;
-  info.m_leastSquaresResidualThreshold = settings_.solver_residual_threshold;
   info.m_erp = settings_.contact_erp;
   info.m_erp2 = settings_.contact_erp;
   if (settings_.warm_start_robot_constraints) {

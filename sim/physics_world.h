@@ -27,12 +27,8 @@ struct BulletWorldParts;
 struct WorldSettings {
   Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};  // m/s^2
   double timestep_s = 0.002;                   // one physics substep
-  // Sequential-impulse iterations per substep (docs/physics.md). The solver may stop earlier
-  // once the squared impulse changes of an iteration sum to less than
-  // `solver_residual_threshold` (0: never; the stiff weld rows rarely get there, so it only
-  // costs time).
+  // Sequential-impulse iterations per substep (docs/physics.md).
   int solver_iterations = 10;
-  double solver_residual_threshold = 0.0;
   // Start the robot's constraint rows (weld, servos, limits) from the previous substep's
   // impulses: they change little from one substep to the next, so fewer iterations are needed.
   bool warm_start_robot_constraints = true;

@@ -66,8 +66,8 @@ void SoftWeldConstraint::before_substep(double dt_s) {
     const double r = angular ? orientation_error(axis) : position_error(axis);
     const double a_ref = -b * v - k * d * r;
     target_velocity_[row] = v + dt_s * a_ref;
-    impedance_[row] = d;
   }
+  impedance_ = d;
 }
 
 void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
@@ -75,19 +75,24 @@ void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
                                               const btContactSolverInfo& info) {
   if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
   const btVector3 zero(0, 0, 0);
-  const bool calibrate = inverse_weight_[0] <= 0;
+  // Fill the six rows first: their A_ii are known only then.
+  const int first = rows.size();
   for (int row = 0; row < 6; ++row) {
     btMultiBodySolverConstraint& solver_row = rows.expandNonInitializing();
-    const double v_now =
+    solver_row_velocity_[row] =
         fillMultiBodyConstraint(solver_row, data, jacobianA(row), jacobianB(row), zero, zero, zero,
                                 zero, 0.0, info, -SIMD_INFINITY, SIMD_INFINITY);
     solver_row.m_orgConstraint = this;
     solver_row.m_orgDofIndex = row;
-    const double d = impedance_[row];
-    if (calibrate) inverse_weight_[row / 3] += row_inverse_mass(solver_row) / 3.0;
-    const double regulariser = (1.0 - d) / d * inverse_weight_[row / 3];
-    pose_soft_row(solver_row, target_velocity_[row], v_now, regulariser);
   }
+  // The inverse weights, once, from the first substep's rows (MuJoCo's invweight0).
+  if (inverse_weight_[0] <= 0)
+    for (int row = 0; row < 6; ++row)
+      inverse_weight_[row / 3] += row_inverse_mass(rows[first + row]) / 3.0;
+  const double regulariser_per_weight = (1.0 - impedance_) / impedance_;
+  for (int row = 0; row < 6; ++row)
+    pose_soft_row(rows[first + row], target_velocity_[row], solver_row_velocity_[row],
+                  regulariser_per_weight * inverse_weight_[row / 3]);
 }
 
 }  // namespace nsr::sim

@@ -49,9 +49,10 @@ class SoftWeldConstraint : public btMultiBodyConstraint, public PhysicsWorld::Su
   int frame_;
   SoftConstraintParameters parameters_;
   Eigen::Isometry3d X_WT_ = Eigen::Isometry3d::Identity();
-  std::array<double, 6> target_velocity_{};  // per row: J v + dt a_ref
-  std::array<double, 6> impedance_{};        // per row: d
-  std::array<double, 2> inverse_weight_{};   // MuJoCo's invweight0 (translation, rotation)
+  std::array<double, 6> target_velocity_{};      // per row: J v + dt a_ref
+  std::array<double, 6> solver_row_velocity_{};  // per row: J v seen by the solver
+  double impedance_ = 0.0;                       // d of the whole violation, for every row
+  std::array<double, 2> inverse_weight_{};       // MuJoCo's invweight0 (translation, rotation)
   btAlignedObjectArray<btScalar> scratch_r_;
   btAlignedObjectArray<btVector3> scratch_v_;
   btAlignedObjectArray<btMatrix3x3> scratch_m_;

@@ -17,9 +17,7 @@ VectorEnv::VectorEnv(const std::string& id, int num_envs, int num_threads, std::
   }
   envs_.reserve(num_envs);
   for (int i = 0; i < num_envs; ++i) envs_.push_back(make_fetch_env(id));
-  results_.resize(num_envs);
   needs_seed_.assign(num_envs, 1);
-  for (int i = 0; i < num_envs; ++i) results_[i].observation = envs_[i]->observation();
 
   num_threads_ = std::min(num_threads, num_envs);
   partition_.resize(num_threads_ + 1);
@@ -78,8 +76,6 @@ void VectorEnv::step(const Eigen::MatrixXd& actions) {
   actions_ = nullptr;
 }
 
-const rl::StepResult& VectorEnv::result(int i) const { return results_[check_index(i)]; }
-
 FetchEnv& VectorEnv::env(int i) { return *envs_[check_index(i)]; }
 
 const FetchEnv& VectorEnv::env(int i) const { return *envs_[check_index(i)]; }
@@ -103,13 +99,7 @@ void VectorEnv::reset_one(int i) {
     seed = base_seed_ + static_cast<std::uint64_t>(i);
     needs_seed_[i] = 0;
   }
-  rl::StepResult& r = results_[i];
-  r.observation = env.reset(seed);
-  r.reward = 0.0;
-  r.terminated = false;
-  r.truncated = false;
-  r.is_success =
-      env.is_success(r.observation.achieved_goal.head<3>(), r.observation.desired_goal.head<3>());
+  env.reset(seed);
 }
 
 void VectorEnv::run_part(int thread, Job job) {
@@ -118,7 +108,7 @@ void VectorEnv::run_part(int thread, Job job) {
       if (job == Job::kReset) {
         reset_one(i);
       } else if (job == Job::kStep) {
-        results_[i] = envs_[i]->step(actions_->col(i));
+        envs_[i]->step(actions_->col(i));
       }
     }
   } catch (...) {

@@ -47,7 +47,7 @@ class VectorEnv {
   const rl::GoalEnvSpec& spec() const { return envs_.front()->spec(); }
   // The current observation and the last step's result of environment i.
   const rl::GoalObservation& observation(int i) const { return env(i).observation(); }
-  const rl::StepResult& result(int i) const;
+  const rl::StepResult& result(int i) const { return env(i).result(); }
   FetchEnv& env(int i);
   const FetchEnv& env(int i) const;
 
@@ -61,8 +61,7 @@ class VectorEnv {
   int check_index(int i) const;
 
   std::vector<std::unique_ptr<FetchEnv>> envs_;
-  std::vector<rl::StepResult> results_;  // per env, copied from the env after each step
-  std::vector<char> needs_seed_;         // reset env i with base_seed_ + i next time
+  std::vector<char> needs_seed_;  // reset env i with base_seed_ + i next time
   std::uint64_t base_seed_ = 0;
   int num_threads_ = 1;
   std::vector<int> partition_;  // thread t owns envs [partition_[t], partition_[t+1])

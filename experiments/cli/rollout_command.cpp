@@ -188,11 +188,9 @@ double run_episode(sim::FetchEnv& env, Controller& controller, const sim::ResetO
                    int episode, std::uint64_t seed, std::ostream* csv, std::ostream& err,
                    bool verbose) {
   begin_episode(controller, seed);
-  const rl::GoalObservation& initial = env.reset(seed, overrides);
-  const Eigen::Vector3d achieved = initial.achieved_goal;
-  const Eigen::Vector3d desired = initial.desired_goal;
-  double is_success = env.is_success(achieved, desired);
-  if (csv) write_row(*csv, episode, 0, env, env.compute_reward(achieved, desired), is_success);
+  env.reset(seed, overrides);
+  double is_success = env.result().is_success;
+  if (csv) write_row(*csv, episode, 0, env, env.result().reward, is_success);
 
   const int steps = controller.kind == PolicyKind::kReplay
                         ? static_cast<int>(controller.replay.size())
