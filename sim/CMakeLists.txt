@@ -23,7 +23,7 @@ target_compile_definitions(nsr_sim PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
 # TinyXML (libtinyxml-dev, urdfdom's own XML parser) reports where malformed XML breaks.
 find_library(TINYXML_LIBRARY tinyxml REQUIRED)
 target_link_libraries(nsr_sim
-  PUBLIC PkgConfig::BULLET Eigen3::Eigen nsr_rl
+  PUBLIC PkgConfig::BULLET Eigen3::Eigen nsr_goal_env
   PRIVATE ${urdfdom_LIBRARIES} assimp::assimp ${TINYXML_LIBRARY})
 target_include_directories(nsr_sim PRIVATE ${urdfdom_INCLUDE_DIRS})
 # VectorEnv's worker threads.

@@ -97,11 +97,8 @@ FetchEnv::FetchEnv(const FetchTaskConfig& config, const std::string& urdf_path) 
   build_scene(urdf_path);
 
   // _env_setup: the weld pulls the gripper to its start for 200 substeps, the object settles.
-  // Targets below the table are approached from above (see FetchRobot::setup): gripper_link
-  // 1 cm above where the fingertips (0.0385 m below it) touch the table top.
-  const TableGeometry table = table_of(config_.kind);
-  const double table_top = table.centre.z() + table.half_extents.z();
-  robot_->setup(config_.gripper_extra_height_m, table_top + 0.0385 + 0.01);
+  pre_setup_joints_ = robot_->model().joint_state();
+  run_setup();
   initial_gripper_xpos_ = robot_->p_WGrip();
   initial_joints_ = robot_->model().joint_state();
   if (config_.has_object) {
@@ -150,6 +147,29 @@ void FetchEnv::build_scene(const std::string& urdf_path) {
   robot_ = std::make_unique<FetchRobot>(*world_, options);
 }
 
+void FetchEnv::run_setup(const std::optional<Eigen::Vector2d>& p_WTarget_xy) {
+  // Targets below the table are approached from above (see FetchRobot::setup): gripper_link
+  // 1 cm above where the fingertips (0.0385 m below it) touch the table top.
+  const TableGeometry table = table_of(config_.kind);
+  const double table_top = table.centre.z() + table.half_extents.z();
+  robot_->setup(config_.gripper_extra_height_m, table_top + 0.0385 + 0.01, p_WTarget_xy);
+}
+
+void FetchEnv::start_gripper_at(const Eigen::Vector2d& p_WGrip_xy) {
+  // The pull starts from the benchmark's pre-setup state: the robot as loaded, at rest; the
+  // object at rest in its post-setup pose, where the benchmark's setup had it (outside the
+  // sampling area; a gripper_xy within 5 cm of it would land on it); no cached contact. The weld
+  // holds gripper_link, which shares its xy with the grip site when pointing down, so the grip
+  // ends at p_WGrip_xy: within 0.4 mm for any xy within 0.1 m of the normal start.
+  robot_->restore(pre_setup_joints_);
+  if (config_.has_object) world_->set_body_pose(object_, initial_object_pose_);
+  world_->reset_collision_state();
+  run_setup(p_WGrip_xy);
+  // As a reset after the benchmark's setup: the weld re-anchored where the pull left the
+  // gripper, no impulse of the pull carried over.
+  robot_->restore(robot_->model().joint_state());
+}
+
 // ---------------------------------------------------------------------------------------------
 // Reset and goal sampling (fetch-tasks.md section 4)
 // ---------------------------------------------------------------------------------------------
@@ -164,9 +184,15 @@ const rl::GoalObservation& FetchEnv::reset(std::optional<std::uint64_t> seed,
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   auto uniform = [&](double low, double high) { return low + (high - low) * unit(rng_); };
 
-  robot_->restore(initial_joints_);
+  // The robot: the post-setup state, or the setup pull run again towards the override's xy.
+  if (overrides.gripper_xy)
+    start_gripper_at(*overrides.gripper_xy);
+  else
+    robot_->restore(initial_joints_);
 
-  // The object: at least 0.1 m from the gripper in xy; only x and y change.
+  // The object: at least 0.1 m from the gripper in xy; only x and y change. The sampling (and the
+  // goal's) is centred on initial_gripper_xpos even when gripper_xy moved this episode's start:
+  // the override draws the same numbers and so gives the same object and goal as without it.
   const Eigen::Vector2d grip_xy = initial_gripper_xpos_.head<2>();
   if (config_.has_object) {
     Eigen::Vector2d object_xy = grip_xy;

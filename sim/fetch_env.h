@@ -18,10 +18,19 @@
 
 namespace nsr::sim {
 
-// Overrides of what reset() would sample (the rollout command's --object-xy and --goal).
+// Overrides of what reset() would sample (the rollout command's --object-xy, --goal and
+// --gripper-xy). Absent overrides change nothing.
 struct ResetOverrides {
+  // The object's xy (m) instead of the sampled one; it keeps its settled height and orientation.
   std::optional<Eigen::Vector2d> object_xy;
+  // The goal (m) instead of the sampled one.
   std::optional<Eigen::Vector3d> goal;
+  // Start the episode with the grip site at this xy (m), e.g. where another simulator's setup
+  // left it: the benchmark's setup pull is run again from the pre-setup joint state towards this
+  // xy (z and the approach from above as the benchmark's own setup). Only the start of this
+  // episode changes: the object and the goal are sampled as without it (same draws, centred on
+  // initial_gripper_position()), and the next reset without it starts from the normal setup.
+  std::optional<Eigen::Vector2d> gripper_xy;
 };
 
 // One Fetch task in its own world.
@@ -40,8 +49,10 @@ class FetchEnv : public rl::GoalEnv {
                       const Eigen::Ref<const Eigen::MatrixXd>& desired,
                       Eigen::Ref<Eigen::VectorXd> rewards) const override;
 
-  // reset() with the sampled object xy and/or goal replaced. The object must keep its settled
-  // height and orientation; an override is used as given (no distance rule).
+  // reset() with the sampled object xy and/or goal replaced, and/or the grip started at another
+  // xy (see ResetOverrides). The object keeps its settled height and orientation; an override is
+  // used as given (no distance rule). Deterministic: the same seed and overrides give the same
+  // episode to the last bit, whatever came before.
   const rl::GoalObservation& reset(std::optional<std::uint64_t> seed,
                                    const ResetOverrides& overrides);
 
@@ -49,7 +60,8 @@ class FetchEnv : public rl::GoalEnv {
   // Reward and success for one pair of goals.
   double compute_reward(const Eigen::Vector3d& achieved, const Eigen::Vector3d& desired) const;
   double is_success(const Eigen::Vector3d& achieved, const Eigen::Vector3d& desired) const;
-  // The grip position after setup (the centre of all sampling) and the settled object height.
+  // The grip position after setup (the centre of all sampling; a gripper_xy override leaves it
+  // unchanged) and the settled object height.
   const Eigen::Vector3d& initial_gripper_position() const { return initial_gripper_xpos_; }
   double height_offset() const { return height_offset_; }
   const Eigen::Vector3d& goal() const { return goal_; }
@@ -73,6 +85,12 @@ class FetchEnv : public rl::GoalEnv {
 
  private:
   void build_scene(const std::string& urdf_path);
+  // The benchmark's setup pull from the current state (200 substeps), towards p_WTarget_xy
+  // instead of the benchmark's setup target xy when given (FetchRobot::setup).
+  void run_setup(const std::optional<Eigen::Vector2d>& p_WTarget_xy = {});
+  // The gripper_xy override: from the pre-setup joint state, runs the setup pull so that the grip
+  // ends at p_WGrip_xy, with the object parked at rest in its setup pose meanwhile.
+  void start_gripper_at(const Eigen::Vector2d& p_WGrip_xy);
   void fill_observation();
 
   FetchTaskConfig config_;
@@ -81,6 +99,9 @@ class FetchEnv : public rl::GoalEnv {
   std::unique_ptr<FetchRobot> robot_;
   BodyHandle object_;
   std::mt19937_64 rng_;
+  // The robot's joint state before setup (as loaded, at rest), where the gripper_xy override's
+  // pull starts.
+  JointState pre_setup_joints_;
   // The state after setup, restored by every reset.
   JointState initial_joints_;
   Eigen::Isometry3d initial_object_pose_ = Eigen::Isometry3d::Identity();

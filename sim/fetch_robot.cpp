@@ -203,9 +203,12 @@ void FetchRobot::restore(const JointState& state) {
 // Control
 // ---------------------------------------------------------------------------------------------
 
-void FetchRobot::setup(double gripper_extra_height_m, std::optional<double> approach_height_m) {
-  const Eigen::Isometry3d X_WT =
-      downward_target(p_WGrip() + Eigen::Vector3d(-0.498, 0.005, -0.431 + gripper_extra_height_m));
+void FetchRobot::setup(double gripper_extra_height_m, std::optional<double> approach_height_m,
+                       const std::optional<Eigen::Vector2d>& p_WTarget_xy) {
+  Eigen::Vector3d p_WT =
+      p_WGrip() + Eigen::Vector3d(-0.498, 0.005, -0.431 + gripper_extra_height_m);
+  if (p_WTarget_xy) p_WT.head<2>() = *p_WTarget_xy;
+  const Eigen::Isometry3d X_WT = downward_target(p_WT);
   if (finger_drive_)
     for (int f = 0; f < 2; ++f) finger_drive_->drive(f).target_position = 0.0;
   const int substeps = 10 * kSubstepsPerEnvStep;

@@ -107,7 +107,12 @@ class FetchRobot {
   // Bullet's hard friction holds them (the tangential pull is about the normal one, mu = 1);
   // MuJoCo's soft contacts let them slide to within 6 mm of the target. Approaching from above
   // reproduces MuJoCo's end state (initial_gripper_xpos within a few mm).
-  void setup(double gripper_extra_height_m, std::optional<double> approach_height_m = {});
+  //
+  // With `p_WTarget_xy` (world xy, m), the target's xy is replaced by it; its z, orientation and
+  // the approach from above stay the benchmark's. FetchEnv's gripper_xy reset override runs this
+  // from the pre-setup state; the grip ends within 0.4 mm of p_WTarget_xy in xy.
+  void setup(double gripper_extra_height_m, std::optional<double> approach_height_m = {},
+             const std::optional<Eigen::Vector2d>& p_WTarget_xy = {});
   // Sets the controls for one env step from a 4-D action (clipped to [-1, 1]): the weld target
   // is re-anchored at the gripper's current pose plus 0.05 m * a[0:3], with the fixed downward
   // orientation; each finger's servo target is clip(q + a[3], 0, 0.2) (unless blocked).

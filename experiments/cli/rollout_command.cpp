@@ -61,8 +61,8 @@ PolicyKind policy_kind(const RolloutArguments& args) {
   throw UsageError("--policy: expected scripted, random or zero, got '" + name + "'");
 }
 
-// The reset overrides of the command line; throws UsageError on malformed values or an object
-// position for a task without an object.
+// The reset overrides of the command line (--object-xy, --goal, --gripper-xy); throws
+// UsageError on malformed values or an object position for a task without an object.
 sim::ResetOverrides reset_overrides(const RolloutArguments& args,
                                     const sim::FetchTaskConfig& config) {
   sim::ResetOverrides overrides;
@@ -74,6 +74,10 @@ sim::ResetOverrides reset_overrides(const RolloutArguments& args,
   if (args.goal) {
     const std::vector<double> goal = parse_number_list("--goal", *args.goal, 3);
     overrides.goal = Eigen::Vector3d(goal[0], goal[1], goal[2]);
+  }
+  if (args.gripper_xy) {
+    const std::vector<double> xy = parse_number_list("--gripper-xy", *args.gripper_xy, 2);
+    overrides.gripper_xy = Eigen::Vector2d(xy[0], xy[1]);
   }
   return overrides;
 }
@@ -241,6 +245,11 @@ CLI::App* add_rollout_command(CLI::App& app, RolloutArguments& args) {
   rollout->add_option("--object-xy", args.object_xy, "Object position instead of the sampled one")
       ->type_name("X,Y");
   rollout->add_option("--goal", args.goal, "Goal instead of the sampled one")->type_name("X,Y,Z");
+  rollout
+      ->add_option("--gripper-xy", args.gripper_xy,
+                   "Start every episode with the grip at this xy (the setup pull run towards it), "
+                   "e.g. another simulator's start")
+      ->type_name("X,Y");
   rollout->add_option("--out", args.out, "Write every state of every episode to this CSV")
       ->type_name("FILE.csv");
   rollout->add_flag("--verbose", args.verbose, "One summary line per episode on stderr");

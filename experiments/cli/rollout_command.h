@@ -19,15 +19,16 @@ namespace nsr::cli {
 // The option values of `nsr rollout` as typed on the command line; checked by
 // run_rollout_command. An empty optional is an option that was not given.
 struct RolloutArguments {
-  std::string env;                       // --env ID (FetchReach, FetchPushDense, ...)
-  std::string seed = "0";                // --seed S (episode e is reset with seed S + e)
-  std::string episodes = "1";            // --episodes N
-  std::optional<std::string> policy;     // --policy scripted|random|zero (default scripted)
-  std::optional<std::string> actions;    // --actions FILE (replayed in every episode)
-  std::optional<std::string> object_xy;  // --object-xy X,Y (m, replaces the sampled object xy)
-  std::optional<std::string> goal;       // --goal X,Y,Z (m, replaces the sampled goal)
-  std::optional<std::string> out;        // --out FILE.csv (every state of every episode)
-  bool verbose = false;                  // --verbose (one summary line per episode on stderr)
+  std::string env;                        // --env ID (FetchReach, FetchPushDense, ...)
+  std::string seed = "0";                 // --seed S (episode e is reset with seed S + e)
+  std::string episodes = "1";             // --episodes N
+  std::optional<std::string> policy;      // --policy scripted|random|zero (default scripted)
+  std::optional<std::string> actions;     // --actions FILE (replayed in every episode)
+  std::optional<std::string> object_xy;   // --object-xy X,Y (m, replaces the sampled object xy)
+  std::optional<std::string> goal;        // --goal X,Y,Z (m, replaces the sampled goal)
+  std::optional<std::string> gripper_xy;  // --gripper-xy X,Y (m, every episode's grip start)
+  std::optional<std::string> out;         // --out FILE.csv (every state of every episode)
+  bool verbose = false;                   // --verbose (one summary line per episode on stderr)
 };
 
 // ---------------------------------------------------------------------------------------------

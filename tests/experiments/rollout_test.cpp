@@ -57,7 +57,7 @@ std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
 }
 
 // Column indices of the CSV.
-enum Column { kEpisode = 0, kT = 1, kObjX = 5, kObjY = 6, kGoalX = 14 };
+enum Column { kEpisode = 0, kT = 1, kGripX = 2, kGripY = 3, kObjX = 5, kObjY = 6, kGoalX = 14 };
 // Number of CSV columns.
 constexpr std::size_t kColumns = 19;
 // The action file of 60 actions (lift, move, descend).
@@ -108,7 +108,7 @@ TEST_F(RolloutTest, HelpMentionsRollout) {
   const RunResult rollout = run({"rollout", "--help"});
   EXPECT_EQ(rollout.exit_code, 0);
   for (const char* flag : {"--env", "--seed", "--episodes", "--policy", "--actions", "--object-xy",
-                           "--goal", "--out", "--verbose"}) {
+                           "--goal", "--gripper-xy", "--out", "--verbose"}) {
     EXPECT_NE(rollout.out.find(flag), std::string::npos) << flag << "\n" << rollout.out;
   }
 }
@@ -135,6 +135,9 @@ TEST_F(RolloutTest, MalformedOrConflictingOptionsExitTwo) {
       {"rollout", "--env", "FetchPush", "--goal", "1,2"},
       {"rollout", "--env", "FetchPush", "--object-xy", "1,nan"},
       {"rollout", "--env", "FetchReach", "--object-xy", "1.3,0.7"},  // Reach has no object
+      {"rollout", "--env", "FetchPush", "--gripper-xy", "1.35"},
+      {"rollout", "--env", "FetchPush", "--gripper-xy", "1.35,0.75,0.41"},
+      {"rollout", "--env", "FetchPush", "--gripper-xy", "1.35,far"},
   };
   for (const auto& args : cases) {
     const RunResult result = run(args);
@@ -271,6 +274,23 @@ TEST_F(RolloutTest, ObjectOverrideShowsAtReset) {
   ASSERT_GE(rows.size(), 2u);
   EXPECT_NEAR(std::stod(rows[1][kObjX]), 1.25, 1e-6);
   EXPECT_NEAR(std::stod(rows[1][kObjY]), 0.8, 1e-6);
+}
+
+// --gripper-xy starts every episode with the grip there: row t = 0 of each episode has it
+// within 1 mm (MuJoCo's start of the Push reference trace).
+TEST_F(RolloutTest, GripperXyOverrideShowsAtReset) {
+  const std::string csv = path("push.csv");
+  const RunResult result = run({"rollout", "--env", "FetchPush", "--policy", "zero", "--episodes",
+                                "2", "--gripper-xy", "1.348205767,0.748948842", "--out", csv});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const auto rows = read_csv(csv);
+  ASSERT_EQ(rows.size(), 1u + 2u * 51u);
+  for (const std::size_t row : {std::size_t{1}, std::size_t{1 + 51}}) {
+    ASSERT_EQ(rows[row].size(), kColumns);
+    EXPECT_EQ(rows[row][kT], "0");
+    EXPECT_NEAR(std::stod(rows[row][kGripX]), 1.348205767, 0.001) << row;
+    EXPECT_NEAR(std::stod(rows[row][kGripY]), 0.748948842, 0.001) << row;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -107,6 +107,12 @@ Eigen::Vector3d mat2euler_formula(const Eigen::Matrix3d& R) {
   return {0.0, -std::atan2(-R(0, 2), cy), -std::atan2(-R(1, 0), R(1, 1))};
 }
 
+// Distance of the gripper's x axis from world -z (0 when pointing straight down).
+double pointing_down_error(const FetchEnv& env) {
+  const Eigen::Vector3d x_axis = env.robot().X_WGripper().linear().col(0);
+  return (x_axis - Eigen::Vector3d(0, 0, -1)).norm();
+}
+
 // One recorded episode: every observation, reward and flag.
 struct Episode {
   std::vector<Eigen::VectorXd> obs, achieved, desired;
@@ -114,9 +120,9 @@ struct Episode {
 };
 
 Episode run_episode(FetchEnv& env, std::optional<std::uint64_t> seed, std::uint64_t action_seed,
-                    int steps = 50) {
+                    int steps = 50, const ResetOverrides& overrides = {}) {
   Episode e;
-  const rl::GoalObservation& o = env.reset(seed);
+  const rl::GoalObservation& o = env.reset(seed, overrides);
   e.obs.push_back(o.observation);
   e.achieved.push_back(o.achieved_goal);
   e.desired.push_back(o.desired_goal);
@@ -734,6 +740,52 @@ TEST(FetchEnvReset, ReachGoalsInsideTheCube) {
   }
   EXPECT_LT(lo.maxCoeff(), -0.14);
   EXPECT_GT(hi.minCoeff(), 0.14);
+}
+
+// The gripper_xy override starts the episode with the grip at the requested xy, pointing down,
+// at the normal start height; the object and goal are those of the same seed without it, and
+// the sampling centre stays. The same overrides and seed give the same episode whatever came
+// before, and the next plain reset is bit-identical to a fresh env's.
+TEST(FetchEnvReset, GripperXyOverrideStartsThereAndLeavesNoTrace) {
+  for (const std::string& task : kTasks) {
+    SCOPED_TRACE(task);
+    std::unique_ptr<FetchEnv> env = make_fetch_env(task);
+    const Eigen::Vector3d p_WGrip0 = env->initial_gripper_position();
+    for (const Eigen::Vector2d& offset : {Eigen::Vector2d(0.0061, -0.0002),  // MuJoCo's Push start
+                                          Eigen::Vector2d(0.08, -0.06)}) {
+      const Eigen::Vector2d p_WRequest = p_WGrip0.head<2>() + offset;
+      ResetOverrides overrides;
+      overrides.gripper_xy = p_WRequest;
+      env->reset(std::uint64_t{5}, overrides);
+      const Eigen::Vector3d p_WGrip = env->robot().p_WGrip();
+      EXPECT_LT((p_WGrip.head<2>() - p_WRequest).norm(), 0.001) << p_WGrip.transpose();
+      EXPECT_NEAR(p_WGrip.z(), p_WGrip0.z(), 0.001);
+      EXPECT_LT(pointing_down_error(*env), 0.01);
+      EXPECT_TRUE(bit_equal(env->observation().observation.head<3>(), p_WGrip));
+      EXPECT_EQ(env->elapsed_steps(), 0);
+      EXPECT_TRUE(bit_equal(env->initial_gripper_position(), p_WGrip0));
+      const Eigen::Vector3d goal = env->goal();
+      const Eigen::Vector3d object = env->X_WObject().translation();
+      // The same draws as a plain reset with the same seed.
+      env->reset(std::uint64_t{5});
+      EXPECT_TRUE(bit_equal(env->goal(), goal));
+      EXPECT_TRUE(bit_equal(env->X_WObject().translation(), object));
+    }
+
+    ResetOverrides overrides;
+    overrides.gripper_xy = p_WGrip0.head<2>() + Eigen::Vector2d(-0.05, 0.07);
+    const Episode first = run_episode(*env, 9, 200, 50, overrides);
+    run_episode(*env, 10, 201, 20);
+    expect_identical(first, run_episode(*env, 9, 200, 50, overrides), "override again");
+    std::unique_ptr<FetchEnv> fresh = make_fetch_env(task);
+    expect_identical(first, run_episode(*fresh, 9, 200, 50, overrides), "override, fresh env");
+    // After an override episode a plain reset is the normal post-setup start, to the last bit.
+    run_episode(*env, 9, 200, 50, overrides);
+    const Episode plain = run_episode(*env, 7, 100);
+    EXPECT_TRUE(bit_equal(plain.obs[0].head<3>(), p_WGrip0));
+    std::unique_ptr<FetchEnv> other = make_fetch_env(task);
+    expect_identical(plain, run_episode(*other, 7, 100), "plain reset after an override");
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
