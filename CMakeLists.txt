@@ -13,6 +13,21 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra)
+# The learner's matrix products run at AVX-512 speed only when compiled for the machine's CPU.
+option(NSR_NATIVE_ARCH "Compile for this machine's CPU (-march=native)" ON)
+if(NSR_NATIVE_ARCH)
+  add_compile_options(-march=native)
+  # Keep Eigen's objects 16-byte aligned as without AVX: Bullet allocates its constraint classes
+  # (ours derive from them) 16-byte aligned, and sim/ and rl/ pass Eigen vectors to each other.
+  # Eigen still uses the wide instructions, with unaligned loads.
+  add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
+  # GCC 12 reports false "may be used uninitialized" and "array subscript outside bounds"
+  # warnings inside its own AVX-512 intrinsic headers (avx512fintrin.h) on Eigen's small fixed
+  # size vectors, in code paths that never run for them.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized -Wno-array-bounds)
+  endif()
+endif()
 
 option(NSR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(NSR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)

@@ -3,21 +3,20 @@
 // (Gymnasium-Robotics' GoalEnv): observation, achieved goal and desired goal; sparse or dense
 // rewards recomputable for any goal, which hindsight relabelling needs. Eigen only: no Bullet.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <string>
-
-#include <Eigen/Core>
 
 namespace nsr::rl {
 
 // Sizes and limits of an environment, fixed at construction.
 struct GoalEnvSpec {
-  std::string id;              // e.g. "FetchPush"
-  int observation_size = 0;    // 10 (Reach) or 25
-  int goal_size = 0;           // 3
-  int action_size = 0;         // 4, each in [-1, 1]
-  int max_episode_steps = 0;   // 50: `truncated` is set at this step
+  std::string id;             // e.g. "FetchPush"
+  int observation_size = 0;   // 10 (Reach) or 25
+  int goal_size = 0;          // 3
+  int action_size = 0;        // 4, each in [-1, 1]
+  int max_episode_steps = 0;  // 50: `truncated` is set at this step
 };
 
 // What the agent sees: the observation and the two goals.
