@@ -10,3 +10,6 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/task_step_bench.cpp")
   add_executable(task_step_bench task_step_bench.cpp)
   target_link_libraries(task_step_bench PRIVATE nsr_sim benchmark::benchmark)
 endif()
+# learner_bench: updates/s of the learner and a whole training step, against PyTorch.
+add_executable(learner_bench learner_bench.cpp)
+target_link_libraries(learner_bench PRIVATE nsr_rl nsr_sim benchmark::benchmark)

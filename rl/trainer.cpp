@@ -84,6 +84,10 @@ Trainer::Trainer(const TrainerSettings& settings, const EnvFactory& factory, Red
   act_raw_observations_ = Matrix::Zero(spec.observation_size, settings_.workers);
   act_raw_goals_ = Matrix::Zero(spec.goal_size, settings_.workers);
   worker_actions_.assign(settings_.workers, Eigen::VectorXd::Zero(spec.action_size));
+  episode_successes_.assign(settings_.workers, 0);
+  rnd_losses_.assign(settings_.workers, 0.0f);
+  normalizer_statistics_[0] = observation_normalizer_.local();
+  normalizer_statistics_[1] = goal_normalizer_.local();
 }
 
 Trainer::~Trainer() = default;
@@ -105,7 +109,8 @@ void Trainer::normalize_current_observations() {
 int Trainer::run_episodes(bool explore, int episodes_per_worker, std::uint64_t stream) {
   const int steps = workers_.front()->env().spec().max_episode_steps;
   const int thread_count = threads_ ? threads_->size() : 1;
-  std::vector<int> successes(workers_.size(), 0);
+  std::vector<int>& successes = episode_successes_;
+  std::fill(successes.begin(), successes.end(), 0);
   // Workers k = i, i + T, ... on thread i; each uses only its own env and stream.
   auto for_each_worker = [&](auto&& body) {
     auto share = [&](int i) {
@@ -176,8 +181,12 @@ void Trainer::update_normalizers() {
   for (auto& worker : workers_)
     worker->accumulate_normalizer_samples(settings_.rollouts_per_worker, observation_normalizer_,
                                           goal_normalizer_);
-  for (Normalizer* normalizer : {&observation_normalizer_, &goal_normalizer_}) {
-    Normalizer::LocalStatistics stats = normalizer->local();
+  for (int i = 0; i < 2; ++i) {
+    Normalizer* normalizer = i == 0 ? &observation_normalizer_ : &goal_normalizer_;
+    Normalizer::LocalStatistics& stats = normalizer_statistics_[i];
+    stats.sum = normalizer->local().sum;
+    stats.sumsq = normalizer->local().sumsq;
+    stats.count = normalizer->local().count;
     reducer_->sum(stats.sum.data(), long(stats.sum.size()));
     reducer_->sum(stats.sumsq.data(), long(stats.sumsq.size()));
     reducer_->sum(&stats.count, 1);
@@ -209,41 +218,14 @@ CycleReport Trainer::run_cycle() {
   // Normalisers, then the updates and the soft target update.
   const auto update_start = std::chrono::steady_clock::now();
   update_normalizers();
-  const int thread_count = threads_ ? threads_->size() : 1;
-  std::vector<float> rnd_losses(workers_.size(), 0.0f);
-  double weight_sum = 0.0, weight_max = 0.0;
+  double rnd_loss_sum = 0.0, weight_sum = 0.0, weight_max = 0.0;
   for (int u = 0; u < settings_.updates_per_cycle; ++u) {
-    // Each worker samples, normalises, computes its novelty and weights (threads split them).
-    auto prepare = [&](int i) {
-      for (int k = i; k < worker_count(); k += thread_count)
-        workers_[k]->prepare_batch(observation_normalizer_, goal_normalizer_, batch_);
-    };
-    if (threads_)
-      threads_->run(prepare);
-    else
-      prepare(0);
-    const int passes = workers_.front()->weighting().passes();
-    UpdateLosses losses;
-    for (int pass = 0; pass < passes; ++pass) {
-      if (pass > 0)
-        for (auto& worker : workers_) worker->write_pass_weights(pass, batch_);
-      losses = learner_->update(batch_, *reducer_);  // the reference returns the last pass's
-      ++updates_;
-    }
-    report.actor_loss += losses.actor;
-    report.critic_loss += losses.critic;
-    auto train_rnd = [&](int i) {
-      for (int k = i; k < worker_count(); k += thread_count)
-        rnd_losses[k] += workers_[k]->train_rnd();
-    };
-    if (threads_)
-      threads_->run(train_rnd);
-    else
-      train_rnd(0);
-    for (auto& worker : workers_) {
-      weight_sum += worker->weighting().mean();
-      weight_max = std::max(weight_max, double(worker->weighting().max()));
-    }
+    const UpdateReport update = run_update();
+    report.actor_loss += update.losses.actor;
+    report.critic_loss += update.losses.critic;
+    rnd_loss_sum += update.rnd_loss;
+    weight_sum += update.weight_mean;
+    weight_max = std::max(weight_max, update.weight_max);
   }
   learner_->update_targets();
   time_update_s_ += seconds_since(update_start);
@@ -252,9 +234,8 @@ CycleReport Trainer::run_cycle() {
   const int updates = std::max(1, settings_.updates_per_cycle);
   report.actor_loss /= updates;
   report.critic_loss /= updates;
-  for (float loss : rnd_losses) report.rnd_loss += loss;
-  report.rnd_loss /= double(updates) * worker_count();
-  report.weight_mean = weight_sum / (double(updates) * worker_count());
+  report.rnd_loss = rnd_loss_sum / updates;
+  report.weight_mean = weight_sum / updates;
   report.weight_max = weight_max;
 
   // Evaluation: after every epoch, and after every cycle of the first epochs if asked.
@@ -270,6 +251,42 @@ CycleReport Trainer::run_cycle() {
   report.time_total_s = time_total_s_;
   report.time_env_s = time_env_s_;
   report.time_update_s = time_update_s_;
+  return report;
+}
+
+UpdateReport Trainer::run_update() {
+  const int thread_count = threads_ ? threads_->size() : 1;
+  // Each worker samples, normalises, computes its novelty and weights (threads split them).
+  auto prepare = [&](int i) {
+    for (int k = i; k < worker_count(); k += thread_count)
+      workers_[k]->prepare_batch(observation_normalizer_, goal_normalizer_, batch_);
+  };
+  if (threads_)
+    threads_->run(prepare);
+  else
+    prepare(0);
+  UpdateReport report;
+  const int passes = workers_.front()->weighting().passes();
+  for (int pass = 0; pass < passes; ++pass) {
+    if (pass > 0)
+      for (auto& worker : workers_) worker->write_pass_weights(pass, batch_);
+    report.losses = learner_->update(batch_, *reducer_);  // the reference reports the last pass
+    ++updates_;
+  }
+  // Each worker's RND step on its batch.
+  auto train_rnd = [&](int i) {
+    for (int k = i; k < worker_count(); k += thread_count)
+      rnd_losses_[k] = workers_[k]->train_rnd();
+  };
+  if (threads_)
+    threads_->run(train_rnd);
+  else
+    train_rnd(0);
+  for (int k = 0; k < worker_count(); ++k) {
+    report.rnd_loss += rnd_losses_[k] / double(worker_count());
+    report.weight_mean += workers_[k]->weighting().mean() / double(worker_count());
+    report.weight_max = std::max(report.weight_max, double(workers_[k]->weighting().max()));
+  }
   return report;
 }
 

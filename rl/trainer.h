@@ -46,6 +46,14 @@ struct CycleReport {
   double time_update_s = 0.0;  // of it, sampling and updating
 };
 
+// What one minibatch update did.
+struct UpdateReport {
+  UpdateLosses losses;       // of the learner (the last pass of "counts")
+  double rnd_loss = 0.0;     // mean over the workers
+  double weight_mean = 0.0;  // mean sample weight over the workers
+  double weight_max = 0.0;   // largest sample weight
+};
+
 // One process's share of a run.
 class Trainer {
  public:
@@ -63,6 +71,9 @@ class Trainer {
   // Deterministic episodes (evaluation_episodes_per_worker per worker) on the training envs;
   // the fraction, over all workers and processes, that succeed at their last step.
   double evaluate();
+  // One minibatch update of every worker (the passes of "counts" included) and their RND steps,
+  // on the stored episodes; run_cycle runs updates_per_cycle of them.
+  UpdateReport run_update();
   // Whether all epochs x cycles have run.
   bool finished() const;
   // Cycles run so far (of the run; the next cycle's index).
@@ -78,6 +89,11 @@ class Trainer {
   TrainingWorker& worker(int k) { return *workers_[k]; }
   // Workers of the run over all processes.
   int total_workers() const { return int(workers_.size()) * reducer_->size(); }
+  // Processes of the run, and this one's index among them (checkpoint fingerprints).
+  int process_count() const { return reducer_->size(); }
+  int rank() const { return reducer_->rank(); }
+  // The environments' sizes (equal for all workers).
+  const GoalEnvSpec& env_spec() const { return workers_.front()->env().spec(); }
   // The deterministic action for one observation (a policy to roll out or render).
   void act(const GoalObservation& observation, Eigen::Ref<Eigen::VectorXd> action);
 
@@ -106,7 +122,10 @@ class Trainer {
   UpdateBatch batch_;                // all workers' update batch
   Matrix act_states_, act_actions_;  // one column per worker
   Matrix act_raw_observations_, act_raw_goals_;
-  std::vector<Eigen::VectorXd> worker_actions_;  // double actions for the envs
+  std::vector<Eigen::VectorXd> worker_actions_;           // double actions for the envs
+  std::vector<float> rnd_losses_;                         // of the last update, per worker
+  std::vector<int> episode_successes_;                    // of the last run_episodes, per worker
+  Normalizer::LocalStatistics normalizer_statistics_[2];  // reduction buffers (obs, goal)
   std::int64_t cycles_done_ = 0;
   std::int64_t env_steps_ = 0, episodes_ = 0, updates_ = 0;  // this process's
   double time_total_s_ = 0.0, time_env_s_ = 0.0, time_update_s_ = 0.0;

@@ -14,7 +14,11 @@ TrainingWorker::TrainingWorker(std::unique_ptr<GoalEnv> env, int local_index, in
       random_(settings.seed + std::uint64_t(global_index)),
       buffer_(env_->spec().observation_size, env_->spec().goal_size, env_->spec().action_size,
               env_->spec().max_episode_steps, settings.buffer_transitions, settings.overwrite),
-      sampler_(*env_, settings.batch_size, settings.replay_k),
+      // Batches of B, and the normalisers' T x rollouts samples per cycle.
+      sampler_(*env_,
+               std::max(settings.batch_size,
+                        env_->spec().max_episode_steps * settings.rollouts_per_worker),
+               settings.replay_k),
       transitions_(env_->spec().observation_size, env_->spec().goal_size, env_->spec().action_size,
                    settings.batch_size),
       rnd_(env_->spec().observation_size, settings.batch_size, random_, settings.rnd),

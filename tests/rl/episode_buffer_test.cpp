@@ -14,38 +14,7 @@
 #include <string>
 #include <vector>
 
-// ---------------------------------------------------------------------------------------------
-// Heap allocation counting: this executable replaces malloc and friends (glibc supports that)
-// and forwards to glibc's own, so Eigen's and operator new's allocations are all counted.
-// ---------------------------------------------------------------------------------------------
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void __libc_free(void* pointer);
-}
-
-namespace {
-std::atomic<long> g_allocations{0};             // calls of malloc, calloc and realloc so far
-std::atomic<std::size_t> g_bytes_requested{0};  // bytes they asked for
-}  // namespace
-
-extern "C" void* malloc(std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  g_bytes_requested.fetch_add(size, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t count, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  g_bytes_requested.fetch_add(count * size, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-extern "C" void* realloc(void* pointer, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  g_bytes_requested.fetch_add(size, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-extern "C" void free(void* pointer) noexcept { __libc_free(pointer); }
+#include "tests/rl/allocation_counter.h"
 
 namespace nsr::rl {
 namespace {
@@ -211,16 +180,16 @@ TEST(EpisodeBuffer, StoringAllocatesNothing) {
   EpisodeBuffer random(25, 3, 4, 50, 20 * 50, OverwritePolicy::kRandomOverwrite);
   const Episode episode(25, 3, 4, 50);
   Random rng(1);
-  const long before = g_allocations.load();
+  const long before = test_support::heap_allocations();
   for (int k = 0; k < 50; ++k) {
     fifo.store(episode);
     random.store(episode, &rng);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(test_support::heap_allocations() - before, 0);
   // The counting works: copying an episode out allocates.
   Episode copy;
   fifo.copy_episode(0, copy);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(test_support::heap_allocations() - before, 0);
   EXPECT_EQ(copy.observations.cols(), 51);
 }
 
@@ -230,9 +199,9 @@ TEST(EpisodeBuffer, StoringAllocatesNothing) {
 
 TEST(EpisodeBuffer, MillionTransitionPushBufferStaysNearTheRawSize) {
   constexpr int kPushObs = 25, kPushGoal = 3, kPushAction = 4, T = 50;
-  const std::size_t bytes_before = g_bytes_requested.load();
+  const std::size_t bytes_before = test_support::heap_bytes_requested();
   EpisodeBuffer buffer(kPushObs, kPushGoal, kPushAction, T, 1000000);
-  const std::size_t bytes_allocated = g_bytes_requested.load() - bytes_before;
+  const std::size_t bytes_allocated = test_support::heap_bytes_requested() - bytes_before;
   const std::size_t episodes = 1000000 / T;
   const std::size_t raw =
       episodes * ((T + 1) * (kPushObs + kPushGoal) + kPushGoal + T * kPushAction) * 4;

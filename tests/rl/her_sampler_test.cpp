@@ -14,34 +14,7 @@
 
 #include "rl/point_goal_env.h"
 
-// ---------------------------------------------------------------------------------------------
-// Heap allocation counting: this executable replaces malloc and friends (glibc supports that)
-// and forwards to glibc's own, so Eigen's and operator new's allocations are all counted.
-// ---------------------------------------------------------------------------------------------
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void __libc_free(void* pointer);
-}
-
-namespace {
-std::atomic<long> g_allocations{0};  // calls of malloc, calloc and realloc so far
-}  // namespace
-
-extern "C" void* malloc(std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t count, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-extern "C" void* realloc(void* pointer, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-extern "C" void free(void* pointer) noexcept { __libc_free(pointer); }
+#include "tests/rl/allocation_counter.h"
 
 namespace nsr::rl {
 namespace {
@@ -362,16 +335,16 @@ TEST(HerSampler, SamplingAllocatesNothing) {
   Transitions smaller = make_transitions(100);
   Matrix observations(kObs, T), goals(kGoal, T);
   Random rng(18);
-  const long before = g_allocations.load();
+  const long before = test_support::heap_allocations();
   for (int batch = 0; batch < 10; ++batch) {
     sampler.sample(buffer, rng, out);
     sampler.sample(buffer, rng, smaller);
     sampler.sample_for_normalizer(buffer, 2, rng, observations, goals);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(test_support::heap_allocations() - before, 0);
   // The counting works: a new batch allocates.
   const Transitions fresh = make_transitions(8);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(test_support::heap_allocations() - before, 0);
   EXPECT_EQ(fresh.batch_size(), 8);
 }
 

@@ -13,34 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
-// ---------------------------------------------------------------------------------------------
-// Heap allocation counting: this executable replaces malloc and friends (glibc supports that)
-// and forwards to glibc's own, so Eigen's and operator new's allocations are all counted.
-// ---------------------------------------------------------------------------------------------
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void __libc_free(void* pointer);
-}
-
-namespace {
-std::atomic<long> g_allocations{0};  // calls of malloc, calloc and realloc so far
-}  // namespace
-
-extern "C" void* malloc(std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t count, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-extern "C" void* realloc(void* pointer, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-extern "C" void free(void* pointer) noexcept { __libc_free(pointer); }
+#include "tests/rl/allocation_counter.h"
 
 namespace nsr::rl {
 namespace {
@@ -268,7 +241,7 @@ TEST(Normalizer, HotPathsAllocateNothing) {
   Matrix out(25, 50);
   Matrix input(28, 256);
   Matrix batch = Matrix::Random(25, 256);
-  const long before = g_allocations.load();
+  const long before = test_support::heap_allocations();
   Normalizer::clip_raw(samples);
   normalizer.accumulate(samples);
   normalizer.recompute_stats();
@@ -277,10 +250,10 @@ TEST(Normalizer, HotPathsAllocateNothing) {
   normalizer.clear_local();
   normalizer.normalize(samples, out);
   normalizer.normalize(batch, input.topRows(25));
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(test_support::heap_allocations() - before, 0);
   // The counting works: copying the local statistics allocates.
   const Normalizer::LocalStatistics copy = normalizer.local();
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(test_support::heap_allocations() - before, 0);
   EXPECT_EQ(copy.sum.size(), 25);
 }
 

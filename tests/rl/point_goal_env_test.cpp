@@ -12,34 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
-// ---------------------------------------------------------------------------------------------
-// Heap allocation counting: this executable replaces malloc and friends (glibc supports that)
-// and forwards to glibc's own, so Eigen's and operator new's allocations are all counted.
-// ---------------------------------------------------------------------------------------------
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void __libc_free(void* pointer);
-}
-
-namespace {
-std::atomic<long> g_allocations{0};  // calls of malloc, calloc and realloc so far
-}  // namespace
-
-extern "C" void* malloc(std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t count, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-extern "C" void* realloc(void* pointer, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-extern "C" void free(void* pointer) noexcept { __libc_free(pointer); }
+#include "tests/rl/allocation_counter.h"
 
 namespace nsr::rl {
 namespace {
@@ -258,15 +231,15 @@ TEST(PointGoalEnv, ResetAndStepAllocateNothing) {
   Eigen::VectorXd action = Eigen::VectorXd::Constant(4, 0.3);
   Eigen::MatrixXd goals = Eigen::MatrixXd::Random(3, 64);
   Eigen::VectorXd rewards(64);
-  const long before = g_allocations.load();
+  const long before = test_support::heap_allocations();
   env.reset(9);
   for (int t = 0; t < 50; ++t) env.step(action);
   env.reset();
   env.compute_reward(goals, goals, rewards);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(test_support::heap_allocations() - before, 0);
   // The counting works: a new environment allocates.
   const PointGoalEnv other;
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(test_support::heap_allocations() - before, 0);
   EXPECT_EQ(other.spec().id, "PointReach");
 }
 
