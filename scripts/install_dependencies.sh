@@ -21,6 +21,8 @@ packages=(
   libgtest-dev
   libgmock-dev
   libbenchmark-dev
+  libopenmpi-dev    # MPI for runs over several processes (rl/mpi_reducer; optional to build)
+  openmpi-bin       # mpirun, for those runs and the MPI equivalence test
   python3
 )
 
