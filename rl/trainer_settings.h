@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string_view>
 
 #include "rl/ddpg_learner.h"
 #include "rl/episode_buffer.h"
@@ -46,5 +47,13 @@ struct TrainerSettings {
   std::uint64_t seed = 0;  // worker g of the run (all processes) uses seed + g
   int threads = 1;         // threads of this process (updates, rollouts)
 };
+
+// The NSR reference's protocol for a task id (spec section 1, 5): the defaults above, with
+// FetchReach (and its Dense variant) also evaluated after every cycle of the first epoch.
+inline TrainerSettings nsr_reference_settings(std::string_view env_id) {
+  TrainerSettings settings;
+  if (env_id.starts_with("FetchReach")) settings.evaluate_every_cycle_epochs = 1;
+  return settings;
+}
 
 }  // namespace nsr::rl

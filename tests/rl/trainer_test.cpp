@@ -331,5 +331,22 @@ TEST(TrainerTest, ResetRejectionKeepsEpisodesFromStartingSolved) {
   for (float d : filtered_distances) EXPECT_GT(d, kThreshold - 1e-6);  // float storage
 }
 
+// The reference protocol: NSR's constants, and FetchReach evaluated every cycle of epoch 0.
+TEST(TrainerSettingsTest, NsrReferenceSettings) {
+  const TrainerSettings push = nsr_reference_settings("FetchPush");
+  EXPECT_EQ(push.epochs, 50);
+  EXPECT_EQ(push.cycles_per_epoch, 50);
+  EXPECT_EQ(push.rollouts_per_worker, 1);
+  EXPECT_EQ(push.updates_per_cycle, 40);
+  EXPECT_EQ(push.batch_size, 256);
+  EXPECT_EQ(push.buffer_transitions, 700000);
+  EXPECT_EQ(push.evaluation_episodes_per_worker, 10);
+  EXPECT_EQ(push.reset_rejection_threshold, 0.02);
+  EXPECT_EQ(push.weighting, WeightingMode::kNsr);
+  EXPECT_EQ(push.evaluate_every_cycle_epochs, 0);
+  EXPECT_EQ(nsr_reference_settings("FetchReach").evaluate_every_cycle_epochs, 1);
+  EXPECT_EQ(nsr_reference_settings("FetchReachDense").evaluate_every_cycle_epochs, 1);
+}
+
 }  // namespace
 }  // namespace nsr::rl
