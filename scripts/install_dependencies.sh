@@ -24,6 +24,7 @@ packages=(
   libopenmpi-dev    # MPI for runs over several processes (rl/mpi_reducer; optional to build)
   openmpi-bin       # mpirun, for those runs and the MPI equivalence test
   python3
+  python3-matplotlib  # nsr plot's figures (experiments/plot.py)
 )
 
 # ---------------------------------------------------------------------------------------------

@@ -2,8 +2,11 @@
 
 #include "experiments/cli/app.h"
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <iostream>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -11,8 +14,12 @@
 
 #include "experiments/cli/arguments.h"
 #include "experiments/cli/demo_command.h"
+#include "experiments/cli/eval_command.h"
 #include "experiments/cli/fk_command.h"
+#include "experiments/cli/plot_command.h"
 #include "experiments/cli/rollout_command.h"
+#include "experiments/cli/train_command.h"
+#include "experiments/experiment_config.h"
 
 namespace nsr::cli {
 namespace {
@@ -83,6 +90,13 @@ int run_nsr_unguarded(int argc, char** argv, std::ostream& out, std::ostream& er
   CLI::App* const demo = add_demo_command(app, demo_args);
   RolloutArguments rollout_args;
   CLI::App* const rollout = add_rollout_command(app, rollout_args);
+  TrainArguments train_args;
+  CLI::App* const train = add_train_command(app, train_args);
+  train_args.interactive = &out == &std::cout && isatty(STDOUT_FILENO);
+  EvalArguments eval_args;
+  CLI::App* const eval = add_eval_command(app, eval_args);
+  PlotArguments plot_args;
+  CLI::App* const plot = add_plot_command(app, plot_args);
 
   // No command at all: the help, as a usage error.
   if (argc <= 1) {
@@ -118,8 +132,13 @@ int run_nsr_unguarded(int argc, char** argv, std::ostream& out, std::ostream& er
     if (fk->parsed()) return run_fk_command(fk_args, out);
     if (demo->parsed()) return run_demo_command(demo_args, out);
     if (rollout->parsed()) return run_rollout_command(rollout_args, out, err);
+    if (train->parsed()) return run_train_command(train_args, out, err);
+    if (eval->parsed()) return run_eval_command(eval_args, out);
+    if (plot->parsed()) return run_plot_command(plot_args, out, err);
     return report(err, prefix, "no command ran (see nsr --help)", kUsageExitCode);
   } catch (const UsageError& e) {
+    return report(err, prefix, e.what(), kUsageExitCode);
+  } catch (const experiments::ConfigError& e) {
     return report(err, prefix, e.what(), kUsageExitCode);
   } catch (const std::exception& e) {
     return report(err, prefix, e.what(), kFailureExitCode);

@@ -20,7 +20,7 @@
 
 #include "experiments/cli/action_file.h"
 #include "experiments/cli/arguments.h"
-#include "experiments/cli/atomic_output_file.h"
+#include "experiments/atomic_output_file.h"
 #include "rl/goal_env.h"
 #include "sim/fetch_env.h"
 #include "sim/fetch_task.h"
@@ -264,9 +264,9 @@ int run_rollout_command(const RolloutArguments& args, std::ostream& out, std::os
   const PolicyKind kind = policy_kind(args);
   const sim::ResetOverrides overrides = reset_overrides(args, config);
   Controller controller = make_controller(kind, args, config);
-  std::unique_ptr<AtomicOutputFile> csv;
+  std::unique_ptr<experiments::AtomicOutputFile> csv;
   if (args.out) {
-    csv = std::make_unique<AtomicOutputFile>(*args.out);
+    csv = std::make_unique<experiments::AtomicOutputFile>(*args.out);
     csv->stream() << kRolloutCsvHeader << '\n';
   }
 

@@ -1,10 +1,12 @@
-# tests/experiments/: the nsr command line, run in-process through nsr_cli.
-nsr_add_test(cli_test cli_test.cpp)
-target_link_libraries(cli_test PRIVATE nsr_cli)
-nsr_add_test(action_file_test action_file_test.cpp)
-target_link_libraries(action_file_test PRIVATE nsr_cli)
-nsr_add_test(rollout_test rollout_test.cpp)
-target_link_libraries(rollout_test PRIVATE nsr_cli)
-# The learner of rl/ on the Bullet FetchReach of sim/.
-nsr_add_test(fetch_reach_learning_test fetch_reach_learning_test.cpp)
-target_link_libraries(fetch_reach_learning_test PRIVATE nsr_rl nsr_sim)
+# tests/experiments/: the experiment library and the nsr command line (run in-process through
+# nsr_cli): one executable per tests/experiments/*_test.cpp, linked to nsr_cli (which brings
+# nsr_experiments, nsr_rl and nsr_sim).
+file(GLOB NSR_EXPERIMENTS_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+foreach(source IN LISTS NSR_EXPERIMENTS_TESTS)
+  get_filename_component(name "${source}" NAME_WE)
+  nsr_add_test(${name} "${source}")
+  target_link_libraries(${name} PRIVATE nsr_cli GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    NSR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+    NSR_PROJECT_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

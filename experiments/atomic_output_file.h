@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-namespace nsr::cli {
+namespace nsr::experiments {
 
 // A file written in full or not at all.
 class AtomicOutputFile {
@@ -33,4 +33,8 @@ class AtomicOutputFile {
   bool committed_ = false;           // true once renamed
 };
 
-}  // namespace nsr::cli
+// Writes `text` to `path` through an AtomicOutputFile: the file is either the old one or the
+// complete new one. Throws std::runtime_error naming the file.
+void write_file_atomically(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace nsr::experiments

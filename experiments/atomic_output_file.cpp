@@ -1,13 +1,13 @@
 // An output file that appears only when complete (see atomic_output_file.h).
 
-#include "experiments/cli/atomic_output_file.h"
+#include "experiments/atomic_output_file.h"
 
 #include <unistd.h>
 
 #include <stdexcept>
 #include <system_error>
 
-namespace nsr::cli {
+namespace nsr::experiments {
 
 AtomicOutputFile::AtomicOutputFile(const std::string& target) : target_(target) {
   std::error_code ec;
@@ -41,4 +41,10 @@ void AtomicOutputFile::commit() {
   committed_ = true;
 }
 
-}  // namespace nsr::cli
+void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
+  AtomicOutputFile file(path.string());
+  file.stream() << text;
+  file.commit();
+}
+
+}  // namespace nsr::experiments

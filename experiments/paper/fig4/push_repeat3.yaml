@@ -1,0 +1,7 @@
+# Figure 4: DDPG-HER with every update repeated 3 times (120 updates per cycle) on FetchPush.
+base: ../base.yaml
+name: fig4_push_repeat3
+task: FetchPush
+label: "DDPG-HER, updates x3"
+method: none
+updates_per_cycle: 120

@@ -1,0 +1,112 @@
+#include "experiments/run_folder.h"
+
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace nsr::experiments {
+
+namespace {
+
+// The standard output of a shell command (empty when it fails), and whether it succeeded.
+bool run_and_capture(const std::string& command, std::string& output) {
+  output.clear();
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return false;
+  std::array<char, 4096> buffer{};
+  size_t n = 0;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
+  return pclose(pipe) == 0;
+}
+
+// `text` in single quotes for a POSIX shell.
+std::string shell_quoted(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) {
+    if (c == '\'') {
+      quoted += "'\\''";
+    } else {
+      quoted += c;
+    }
+  }
+  return quoted + "'";
+}
+
+// The local time now as ISO 8601.
+std::string now_iso8601() {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char text[64];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S%z", &local);
+  return text;
+}
+
+}  // namespace
+
+GitState read_git_state(const std::filesystem::path& repository) {
+  GitState state;
+  const std::string git = "git -C " + shell_quoted(repository.string());
+  std::string output;
+  if (!run_and_capture(git + " rev-parse HEAD 2>/dev/null", output)) return state;
+  while (!output.empty() && (output.back() == '\n' || output.back() == '\r')) output.pop_back();
+  state.commit = output;
+  state.known = true;
+  if (run_and_capture(git + " status --porcelain --untracked-files=no 2>/dev/null", output))
+    state.dirty = !output.empty();
+  return state;
+}
+
+std::filesystem::path RunFolder::path_for(const ExperimentConfig& config) {
+  return std::filesystem::path(config.runs_dir) / config.name /
+         ("seed" + std::to_string(config.seed));
+}
+
+std::filesystem::path RunFolder::checkpoint_file(int rank) const {
+  return path_ / (rank == 0 ? std::string("checkpoint.ckpt")
+                            : "checkpoint.rank" + std::to_string(rank) + ".ckpt");
+}
+
+void RunFolder::create(const ExperimentConfig& config, const GitState& git, int processes) const {
+  if (std::filesystem::exists(config_file()))
+    throw std::runtime_error(path_.string() + " already holds a run; continue it with `nsr train " +
+                             "--resume " + path_.string() + "` or choose another name or seed");
+  std::error_code error;
+  std::filesystem::create_directories(path_, error);
+  if (error)
+    throw std::runtime_error(path_.string() + ": cannot create the run folder: " + error.message());
+  char host[256] = "unknown";
+  gethostname(host, sizeof host - 1);
+  const long long episodes_per_epoch =
+      1LL * config.cycles_per_epoch * config.rollouts_per_worker * config.workers * processes;
+  std::ostringstream metadata;
+  metadata << "# nsr-bullet run metadata\n"
+           << "git_commit: " << git.commit << "\n"
+           << "git_dirty: " << (git.known ? (git.dirty ? "true" : "false") : "unknown") << "\n"
+           << "started: " << now_iso8601() << "\n"
+           << "host: " << host << "\n"
+           << "processes: " << processes << "\n"
+           << "workers_per_process: " << config.workers << "\n"
+           << "episodes_per_epoch: " << episodes_per_epoch
+           << "  # cycles x rollouts per worker x workers x processes\n";
+  write_file_atomically(metadata_file(), metadata.str());
+  write_file_atomically(config_file(), to_yaml(config));
+}
+
+ExperimentConfig RunFolder::load_config() const {
+  if (!std::filesystem::exists(config_file()))
+    throw ConfigError(path_.string() + ": not a run folder (no config.yaml)");
+  return load_experiment_config(config_file().string());
+}
+
+void RunFolder::mark_finished(const std::string& summary) const {
+  write_file_atomically(finished_marker(), summary + "\n");
+}
+
+}  // namespace nsr::experiments

@@ -1,0 +1,65 @@
+#pragma once
+// The folder of one training run, runs/<name>/seed<k>/, and what lives in it:
+//   config.yaml        the resolved config (every key), written when the run starts
+//   metadata.yaml      the project's git commit and whether the tree was dirty, host, start time
+//   progress.csv       one row per cycle (experiments/progress_log)
+//   tensorboard/       TensorBoard event files with the same scalars
+//   checkpoint.ckpt    the latest checkpoint (rank r > 0 of an MPI run: checkpoint.rank<r>.ckpt)
+//   train.log          the plain progress lines
+//   finished           written when the last epoch is done (sweeps skip such runs)
+
+#include <filesystem>
+#include <string>
+
+#include "experiments/atomic_output_file.h"
+#include "experiments/experiment_config.h"
+
+namespace nsr::experiments {
+
+// The git state of the project a run was started from.
+struct GitState {
+  std::string commit = "unknown";  // `git rev-parse HEAD`, or "unknown" without git
+  bool dirty = false;              // uncommitted changes to tracked files
+  bool known = false;              // git answered
+};
+
+// Asks git about the repository at `repository` (the project's source folder).
+GitState read_git_state(const std::filesystem::path& repository);
+
+// One run's folder.
+class RunFolder {
+ public:
+  // <runs_dir>/<name>/seed<seed> of a config.
+  static std::filesystem::path path_for(const ExperimentConfig& config);
+
+  // The folder at `path` (not created).
+  explicit RunFolder(std::filesystem::path path) : path_(std::move(path)) {}
+
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path config_file() const { return path_ / "config.yaml"; }
+  std::filesystem::path metadata_file() const { return path_ / "metadata.yaml"; }
+  std::filesystem::path progress_file() const { return path_ / "progress.csv"; }
+  std::filesystem::path tensorboard_folder() const { return path_ / "tensorboard"; }
+  std::filesystem::path log_file() const { return path_ / "train.log"; }
+  std::filesystem::path finished_marker() const { return path_ / "finished"; }
+  // The checkpoint of MPI rank `rank` (0 when alone).
+  std::filesystem::path checkpoint_file(int rank = 0) const;
+
+  // Whether the run completed, and whether it has a checkpoint to resume from.
+  bool finished() const { return std::filesystem::exists(finished_marker()); }
+  bool has_checkpoint() const { return std::filesystem::exists(checkpoint_file()); }
+
+  // Creates the folder and writes config.yaml and metadata.yaml for a new run. Throws
+  // std::runtime_error when the folder already holds a run (naming it, and suggesting
+  // `nsr train --resume`) or cannot be written.
+  void create(const ExperimentConfig& config, const GitState& git, int processes) const;
+  // Reads back the run's config. Throws ConfigError.
+  ExperimentConfig load_config() const;
+  // Writes the `finished` marker with a one-line summary.
+  void mark_finished(const std::string& summary) const;
+
+ private:
+  std::filesystem::path path_;  // runs/<name>/seed<k>
+};
+
+}  // namespace nsr::experiments

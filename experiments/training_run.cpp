@@ -1,0 +1,146 @@
+#include "experiments/training_run.h"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "experiments/progress_log.h"
+#include "experiments/tensorboard_writer.h"
+#include "rl/checkpoint.h"
+#include "sim/fetch_env.h"
+
+namespace nsr::experiments {
+
+TrainingRun::TrainingRun(const ExperimentConfig& config, const RunFolder& folder, bool resume,
+                         rl::Reducer* reducer)
+    : config_(config), folder_(folder), reducer_(reducer) {
+  if (reducer_) {
+    rank_ = reducer_->rank();
+    processes_ = reducer_->size();
+  }
+  if (resume && !std::filesystem::exists(folder_.checkpoint_file(rank_)))
+    throw std::runtime_error(folder_.checkpoint_file(rank_).string() +
+                             ": no checkpoint to resume from");
+  const std::string task = config_.task;
+  trainer_ = std::make_unique<rl::Trainer>(
+      to_trainer_settings(config_), [&task](int) { return sim::make_fetch_env(task); }, reducer_);
+  if (resume) {
+    rl::read_checkpoint(folder_.checkpoint_file(rank_).string(), *trainer_);
+    resumed_ = true;
+  } else if (rank_ == 0) {
+    folder_.create(config_, read_git_state(NSR_DATA_DIR), processes_);
+  }
+  // Every rank waits until rank 0 has made the folder (a sum is a barrier).
+  if (reducer_) {
+    double token = 0.0;
+    reducer_->sum(&token, 1);
+  }
+  if (rank_ == 0) {
+    progress_ = std::make_unique<ProgressLog>(folder_.progress_file(), trainer_->cycles_done());
+    tensorboard_ = std::make_unique<TensorBoardWriter>(folder_.tensorboard_folder());
+    log(resume ? "resumed at cycle " + std::to_string(trainer_->cycles_done()) + ": " + banner()
+               : "started: " + banner());
+  }
+}
+
+TrainingRun::~TrainingRun() = default;
+
+std::string TrainingRun::banner() const {
+  std::ostringstream text;
+  const long long episodes_per_epoch =
+      1LL * config_.cycles_per_epoch * config_.rollouts_per_worker * config_.workers * processes_;
+  text << folder_.path().string() << ": " << config_.task << ", method " << config_.method
+       << ", seed " << config_.seed << ", " << processes_ << " process"
+       << (processes_ > 1 ? "es" : "") << " x " << config_.workers << " worker"
+       << (config_.workers > 1 ? "s" : "") << ", " << config_.epochs << " epochs of "
+       << episodes_per_epoch << " episodes (" << config_.cycles_per_epoch << " cycles x "
+       << config_.rollouts_per_worker << " rollouts x " << config_.workers * processes_
+       << " workers), " << config_.updates_per_cycle << " updates of " << config_.batch_size
+       << " per cycle";
+  return text.str();
+}
+
+void TrainingRun::log(const std::string& line) {
+  if (rank_ != 0) return;
+  std::ofstream file(folder_.log_file(), std::ios::app);
+  file << line << '\n';
+  if (!file) throw std::runtime_error(folder_.log_file().string() + ": cannot write");
+}
+
+void TrainingRun::checkpoint() {
+  rl::write_checkpoint(folder_.checkpoint_file(rank_).string(), *trainer_,
+                       config_.checkpoint_buffers);
+}
+
+bool TrainingRun::run(const std::atomic<bool>& stop,
+                      const std::function<void(const RunProgress&)>& on_cycle) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::int64_t total = std::int64_t(config_.epochs) * config_.cycles_per_epoch;
+  while (!trainer_->finished()) {
+    const rl::CycleReport report = trainer_->run_cycle();
+    const std::int64_t cycle = trainer_->cycles_done() - 1;
+    if (report.evaluated) last_success_rate_ = report.success_rate;
+    if (rank_ == 0) {
+      progress_->append(report, cycle);
+      const double wall = unix_time_s();
+      const std::int64_t step = cycle + 1;  // cycles done, the NSR figures' x-axis
+      if (report.evaluated)
+        tensorboard_->add_scalar("success_rate", float(report.success_rate), step, wall);
+      tensorboard_->add_scalar("actor_loss", float(report.actor_loss), step, wall);
+      tensorboard_->add_scalar("critic_loss", float(report.critic_loss), step, wall);
+      tensorboard_->add_scalar("rnd_loss", float(report.rnd_loss), step, wall);
+      tensorboard_->add_scalar("weight_mean", float(report.weight_mean), step, wall);
+      tensorboard_->add_scalar("weight_max", float(report.weight_max), step, wall);
+      tensorboard_->add_scalar("env_steps", float(report.env_steps), step, wall);
+      tensorboard_->flush();
+      if (report.evaluated) {
+        char line[256];
+        std::snprintf(line, sizeof line,
+                      "epoch %d cycle %d: success %.3f, env steps %lld, episodes %lld, "
+                      "updates %lld, %.1f s",
+                      report.epoch, report.cycle, report.success_rate,
+                      static_cast<long long>(report.env_steps),
+                      static_cast<long long>(report.episodes),
+                      static_cast<long long>(report.updates), report.time_total_s);
+        log(line);
+      }
+    }
+    const bool epoch_done = report.end_of_epoch;
+    if (epoch_done && (report.epoch + 1) % config_.checkpoint_every_epochs == 0 &&
+        !trainer_->finished())
+      checkpoint();
+    if (on_cycle) {
+      RunProgress progress;
+      progress.report = &report;
+      progress.cycles_done = trainer_->cycles_done();
+      progress.cycles_total = total;
+      progress.last_success_rate = last_success_rate_;
+      progress.elapsed_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      on_cycle(progress);
+    }
+    // All ranks must agree to stop after the same cycle.
+    double stop_votes = stop.load() ? 1.0 : 0.0;
+    if (reducer_) reducer_->sum(&stop_votes, 1);
+    if (stop_votes > 0.0 && !trainer_->finished()) {
+      checkpoint();
+      log("stopped at cycle " + std::to_string(trainer_->cycles_done()) +
+          " after a checkpoint; continue with `nsr train --resume " + folder_.path().string() +
+          "`");
+      return false;
+    }
+  }
+  checkpoint();
+  if (rank_ == 0) {
+    char summary[128];
+    std::snprintf(summary, sizeof summary, "finished %lld cycles, last success %.3f",
+                  static_cast<long long>(trainer_->cycles_done()), last_success_rate_);
+    log(summary);
+    folder_.mark_finished(summary);
+  }
+  return true;
+}
+
+}  // namespace nsr::experiments

@@ -1,0 +1,173 @@
+// `nsr train`, `nsr eval` end to end on tiny FetchReach runs: the run folder's files, config
+// errors with file and line, refusing to overwrite a run, resuming (also after Ctrl-C) without
+// duplicated or missing progress rows, and the evaluation of a checkpoint.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "experiments/experiment_config.h"
+#include "experiments/progress_log.h"
+#include "experiments/tensorboard_writer.h"
+#include "tests/experiments/run_in_process.h"
+
+namespace nsr::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using test_support::run;
+
+// A fresh temporary folder per test, removed afterwards.
+class TrainCommandTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    folder_ = fs::temp_directory_path() /
+              ("nsr_train_command_test_" + std::to_string(getpid()) + "_" +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(folder_);
+    fs::create_directories(folder_);
+  }
+  void TearDown() override { fs::remove_all(folder_); }
+
+  // Writes a file in the folder and returns its path.
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(folder_ / name) << text;
+    return (folder_ / name).string();
+  }
+  // A tiny FetchReach config: `epochs` epochs of 2 cycles of 2 small updates.
+  std::string tiny_config(int epochs) {
+    return write("tiny.yaml", "name: tiny\ntask: FetchReach\nmethod: nsr\nruns_dir: " +
+                                  (folder_ / "runs").string() +
+                                  "\nepochs: " + std::to_string(epochs) +
+                                  "\ncycles_per_epoch: 2\nupdates_per_cycle: 2\nbatch_size: 32\n"
+                                  "hidden_size: 16\nrnd_hidden_size: 8\nbuffer_size: 2000\n"
+                                  "evaluation_episodes: 1\n");
+  }
+  fs::path run_folder() const { return folder_ / "runs" / "tiny" / "seed0"; }
+
+  fs::path folder_;
+};
+
+// The global cycle column of a progress.csv, in order.
+std::vector<std::int64_t> cycles_of(const fs::path& progress) {
+  std::vector<std::int64_t> cycles;
+  for (const auto& row : experiments::ProgressLog::read(progress)) cycles.push_back(row.cycle);
+  return cycles;
+}
+
+// 0, 1, ..., n - 1.
+std::vector<std::int64_t> first_cycles(int n) {
+  std::vector<std::int64_t> cycles;
+  for (int i = 0; i < n; ++i) cycles.push_back(i);
+  return cycles;
+}
+
+TEST_F(TrainCommandTest, ARunWritesItsFolder) {
+  const auto result = run({"train", tiny_config(2)});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.out.find("FetchReach, method nsr"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("run finished"), std::string::npos) << result.out;
+  for (const char* file :
+       {"config.yaml", "metadata.yaml", "progress.csv", "checkpoint.ckpt", "train.log", "finished"})
+    EXPECT_TRUE(fs::exists(run_folder() / file)) << file;
+  EXPECT_EQ(cycles_of(run_folder() / "progress.csv"), first_cycles(4));
+  // The metadata names the project's commit and whether the tree was dirty.
+  std::ifstream metadata(run_folder() / "metadata.yaml");
+  const std::string text((std::istreambuf_iterator<char>(metadata)), {});
+  EXPECT_NE(text.find("git_commit: "), std::string::npos);
+  EXPECT_NE(text.find("git_dirty: "), std::string::npos);
+  // TensorBoard has the same success rates as progress.csv.
+  int success_scalars = 0;
+  for (const auto& scalar : experiments::read_tensorboard_scalars(run_folder() / "tensorboard"))
+    if (scalar.tag == "success_rate") ++success_scalars;
+  EXPECT_EQ(success_scalars, 2);  // after each epoch
+  // The resolved config loads back and names every key.
+  const auto config = experiments::load_experiment_config((run_folder() / "config.yaml").string());
+  EXPECT_EQ(config.epochs, 2);
+  EXPECT_EQ(config.task, "FetchReach");
+
+  // A second start does not touch the run.
+  const auto again = run({"train", tiny_config(2)});
+  EXPECT_NE(again.exit_code, 0);
+  EXPECT_NE(again.err.find("already holds a run"), std::string::npos) << again.err;
+  EXPECT_EQ(cycles_of(run_folder() / "progress.csv"), first_cycles(4));
+
+  // nsr eval of the checkpoint.
+  const auto evaluation =
+      run({"eval", (run_folder() / "checkpoint.ckpt").string(), "--episodes", "3"});
+  ASSERT_EQ(evaluation.exit_code, 0) << evaluation.err;
+  EXPECT_EQ(evaluation.out.rfind("success_rate: ", 0), 0u) << evaluation.out;
+
+  // A finished run can be extended: more epochs continue from its checkpoint.
+  const auto extended = run({"train", "--resume", run_folder().string(), "epochs=3"});
+  ASSERT_EQ(extended.exit_code, 0) << extended.err;
+  EXPECT_EQ(cycles_of(run_folder() / "progress.csv"), first_cycles(6));
+}
+
+TEST_F(TrainCommandTest, ConfigErrorsNameFileAndLine) {
+  const std::string bad = write("bad.yaml", "task: FetchReach\nepoch: 3\n");
+  auto result = run({"train", bad});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_EQ(result.err,
+            "nsr train: error: " + bad + ":2: unknown key 'epoch' (did you mean 'epochs'?)\n");
+  const std::string wrong_type = write("type.yaml", "task: FetchReach\nworkers: two\n");
+  result = run({"train", wrong_type});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find(wrong_type + ":2: key 'workers': expected an integer"),
+            std::string::npos)
+      << result.err;
+  result = run({"train", tiny_config(1), "workers=0"});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("override 'workers=0'"), std::string::npos) << result.err;
+  EXPECT_FALSE(fs::exists(run_folder()));  // nothing ran
+}
+
+TEST_F(TrainCommandTest, CtrlCStopsAfterACheckpointAndResumeContinues) {
+  const std::string config = tiny_config(6);
+  // Ctrl-C once the first rows are written.
+  std::atomic<bool> done{false};
+  std::thread interrupter([&] {
+    const fs::path progress = run_folder() / "progress.csv";
+    while (!done.load()) {
+      std::error_code error;
+      if (fs::exists(progress, error) && fs::file_size(progress, error) > 200) {
+        kill(getpid(), SIGINT);
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+  const auto stopped = run({"train", config});
+  done.store(true);
+  interrupter.join();
+  ASSERT_EQ(stopped.exit_code, 130) << stopped.out << stopped.err;
+  EXPECT_NE(stopped.err.find("nsr train --resume"), std::string::npos) << stopped.err;
+  EXPECT_FALSE(fs::exists(run_folder() / "finished"));
+  const std::size_t rows_at_stop = cycles_of(run_folder() / "progress.csv").size();
+  EXPECT_LT(rows_at_stop, 12u);
+
+  const auto resumed = run({"train", "--resume", run_folder().string()});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(cycles_of(run_folder() / "progress.csv"), first_cycles(12));
+  std::ifstream log(run_folder() / "train.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), {});
+  EXPECT_NE(text.find("stopped at cycle"), std::string::npos) << text;
+  EXPECT_NE(text.find("resumed at cycle"), std::string::npos) << text;
+}
+
+TEST_F(TrainCommandTest, ResumeNeedsARunFolder) {
+  const auto result = run({"train", "--resume", (folder_ / "nowhere").string()});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("not a run folder"), std::string::npos) << result.err;
+}
+
+}  // namespace
+}  // namespace nsr::cli
