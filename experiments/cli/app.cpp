@@ -17,7 +17,9 @@
 #include "experiments/cli/eval_command.h"
 #include "experiments/cli/fk_command.h"
 #include "experiments/cli/plot_command.h"
+#include "experiments/cli/reproduce_command.h"
 #include "experiments/cli/rollout_command.h"
+#include "experiments/cli/sweep_command.h"
 #include "experiments/cli/train_command.h"
 #include "experiments/experiment_config.h"
 
@@ -93,6 +95,10 @@ int run_nsr_unguarded(int argc, char** argv, std::ostream& out, std::ostream& er
   TrainArguments train_args;
   CLI::App* const train = add_train_command(app, train_args);
   train_args.interactive = &out == &std::cout && isatty(STDOUT_FILENO);
+  SweepArguments sweep_args;
+  CLI::App* const sweep = add_sweep_command(app, sweep_args);
+  ReproduceArguments reproduce_args;
+  CLI::App* const reproduce = add_reproduce_command(app, reproduce_args);
   EvalArguments eval_args;
   CLI::App* const eval = add_eval_command(app, eval_args);
   PlotArguments plot_args;
@@ -133,6 +139,8 @@ int run_nsr_unguarded(int argc, char** argv, std::ostream& out, std::ostream& er
     if (demo->parsed()) return run_demo_command(demo_args, out);
     if (rollout->parsed()) return run_rollout_command(rollout_args, out, err);
     if (train->parsed()) return run_train_command(train_args, out, err);
+    if (sweep->parsed()) return run_sweep_command(sweep_args, out, err);
+    if (reproduce->parsed()) return run_reproduce_command(reproduce_args, out, err);
     if (eval->parsed()) return run_eval_command(eval_args, out);
     if (plot->parsed()) return run_plot_command(plot_args, out, err);
     return report(err, prefix, "no command ran (see nsr --help)", kUsageExitCode);

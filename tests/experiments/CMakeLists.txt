@@ -10,3 +10,13 @@ foreach(source IN LISTS NSR_EXPERIMENTS_TESTS)
     NSR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     NSR_PROJECT_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# sweep_test runs the real program as child processes: it needs nsr built and its path.
+if(TARGET sweep_test)
+  add_dependencies(sweep_test nsr)
+  target_compile_definitions(sweep_test PRIVATE NSR_PROGRAM="$<TARGET_FILE:nsr>")
+endif()
+# reproduce_command_test too: the figure's sweeps start the real program.
+if(TARGET reproduce_command_test)
+  add_dependencies(reproduce_command_test nsr)
+  target_compile_definitions(reproduce_command_test PRIVATE NSR_PROGRAM="$<TARGET_FILE:nsr>")
+endif()

@@ -2,6 +2,6 @@
 base: ../base.yaml
 name: fig4_push_repeat3
 task: FetchPush
-label: "DDPG-HER, updates x3"
+label: "DDPG-HER 3x updates"
 method: none
 updates_per_cycle: 120

@@ -1,0 +1,141 @@
+#include "experiments/cli/reproduce_command.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <filesystem>
+#include <ostream>
+
+#include "experiments/cli/arguments.h"
+#include "experiments/cli/plot_command.h"
+#include "experiments/cli/sweep_command.h"
+#include "experiments/experiment_config.h"
+#include "experiments/run_folder.h"
+
+namespace nsr::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// experiments/paper/ of the project.
+fs::path paper_folder() { return fs::path(NSR_DATA_DIR) / "experiments" / "paper"; }
+
+// The names of the folders (figures) or files (profiles, without .yaml) in `folder`.
+std::vector<std::string> names_in(const fs::path& folder, bool directories) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (directories && entry.is_directory() && entry.path().filename() != "profiles")
+      names.push_back(entry.path().filename().string());
+    if (!directories && entry.path().extension() == ".yaml")
+      names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// "a, b, c".
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
+
+// A profile: its seed count and its overrides.
+struct Profile {
+  int seeds = 1;
+  std::vector<std::string> overrides;
+};
+
+// Reads experiments/paper/profiles/<name>.yaml: `seeds: N` and run keys as overrides (which the
+// config loader checks, naming the override).
+Profile read_profile(const fs::path& file) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(file.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (!root.IsMap()) throw std::runtime_error(file.string() + ": expected a map of keys");
+  Profile profile;
+  for (const auto& entry : root) {
+    const std::string key = entry.first.as<std::string>();
+    if (!entry.second.IsScalar())
+      throw std::runtime_error(file.string() + ":" + std::to_string(entry.first.Mark().line + 1) +
+                               ": key '" + key + "': expected a single value");
+    if (key == "seeds") {
+      profile.seeds = entry.second.as<int>();
+      if (profile.seeds < 1)
+        throw std::runtime_error(file.string() + ": key 'seeds': must be at least 1");
+    } else {
+      profile.overrides.push_back(key + "=" + entry.second.Scalar());
+    }
+  }
+  return profile;
+}
+
+}  // namespace
+
+CLI::App* add_reproduce_command(CLI::App& app, ReproduceArguments& args) {
+  CLI::App* reproduce = app.add_subcommand(
+      "reproduce", "Run the sweep of one of the NSR paper's figures and plot it");
+  reproduce->add_option("figure", args.figure, "fig3, fig4, fig5 or reuse")->required();
+  reproduce->add_option("--profile", args.profile, "smoke, quick or paper (default smoke)");
+  reproduce->add_option("--runs-dir", args.runs_dir, "runs go to DIR/<profile>/ (default runs)");
+  reproduce->add_option("--out", args.out, "the figure (default figures/<figure>_<profile>.png)");
+  reproduce->add_option("--jobs", args.jobs, "runs at a time (default 1)");
+  reproduce->add_option("--program", args.program)->group("");  // hidden: for the tests
+  return reproduce;
+}
+
+int run_reproduce_command(const ReproduceArguments& args, std::ostream& out, std::ostream& err) {
+  const fs::path figure_folder = paper_folder() / args.figure;
+  if (args.figure.empty() || args.figure.find('/') != std::string::npos ||
+      !fs::is_directory(figure_folder) || args.figure == "profiles")
+    throw UsageError("unknown figure '" + args.figure +
+                     "' (known: " + joined(names_in(paper_folder(), true)) + ")");
+  const fs::path profile_file = paper_folder() / "profiles" / (args.profile + ".yaml");
+  if (args.profile.empty() || !fs::exists(profile_file))
+    throw UsageError("unknown profile '" + args.profile +
+                     "' (known: " + joined(names_in(paper_folder() / "profiles", false)) + ")");
+  if (args.jobs < 1) throw UsageError("--jobs must be at least 1");
+  const Profile profile = read_profile(profile_file);
+  const std::string runs_dir = (fs::path(args.runs_dir) / args.profile).string();
+  const std::string figure_file =
+      args.out.empty() ? "figures/" + args.figure + "_" + args.profile + ".png" : args.out;
+
+  // Every config of the figure, each swept over the profile's seeds.
+  std::vector<std::string> configs;
+  for (const auto& entry : fs::directory_iterator(figure_folder))
+    if (entry.path().extension() == ".yaml") configs.push_back(entry.path().string());
+  std::sort(configs.begin(), configs.end());
+  std::vector<std::string> run_dirs;
+  for (const std::string& config_file : configs) {
+    SweepArguments sweep;
+    sweep.positional = {config_file};
+    sweep.positional.insert(sweep.positional.end(), profile.overrides.begin(),
+                            profile.overrides.end());
+    sweep.positional.push_back("runs_dir=" + runs_dir);
+    sweep.seeds = "0-" + std::to_string(profile.seeds - 1);
+    sweep.jobs = args.jobs;
+    sweep.program = args.program;
+    out << "reproduce " << args.figure << " (" << args.profile << "): " << config_file << '\n';
+    const int code = run_sweep_command(sweep, out, err);
+    if (code != 0) return code;
+    const experiments::ExperimentConfig config = experiments::load_experiment_config(
+        config_file, {profile.overrides.begin(), profile.overrides.end()});
+    run_dirs.push_back((fs::path(runs_dir) / config.name).string());
+  }
+
+  // The figure, its tables and the wall-clock chart.
+  std::error_code ignored;
+  if (fs::path(figure_file).has_parent_path())
+    fs::create_directories(fs::path(figure_file).parent_path(), ignored);
+  PlotArguments plot;
+  plot.run_dirs = run_dirs;
+  plot.out = figure_file;
+  return run_plot_command(plot, out, err);
+}
+
+}  // namespace nsr::cli
