@@ -221,7 +221,23 @@ std::vector<SweepPoint> plan_sweep(const std::string& config_path,
         suffix += '-';
         suffix += folder_safe(value);
       }
-      if (!settings.empty()) point.overrides.push_back("name=" + yaml_scalar(base.name + suffix));
+      if (!settings.empty()) {
+        point.overrides.push_back("name=" + yaml_scalar(base.name + suffix));
+        // Each grid point is its own curve in plots: the config's label (or, when --set varies
+        // more than the method, the method) followed by the settings; a label-less config swept
+        // over methods alone keeps the method names.
+        bool only_method = true, sets_label = false;
+        std::string settings_text;
+        for (std::size_t s = 0; s < settings.size(); ++s) {
+          only_method = only_method && settings[s].key == "method";
+          sets_label = sets_label || settings[s].key == "label";
+          settings_text += " " + settings[s].key + "=" + settings[s].values[choice[s]];
+        }
+        if (!sets_label && !(base.label.empty() && only_method)) {
+          const std::string curve = base.label.empty() ? base.method : base.label;
+          point.overrides.push_back("label=" + yaml_scalar(curve + settings_text));
+        }
+      }
       try {
         point.config = load_experiment_config(config_path, point.overrides);
       } catch (const ConfigError& error) {

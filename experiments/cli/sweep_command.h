@@ -6,7 +6,10 @@
 //   --seeds SPEC     the seeds: a range "1-5", a list "0,2,7" or one seed "3" (required)
 //   --set KEY=V,...  one more grid axis (repeatable; the grid is the cartesian product of all
 //                    --set options times the seeds); each point's run is named
-//                    <name>_<key>-<value>[_<key>-<value>...] so that the folders differ
+//                    <name>_<key>-<value>[_<key>-<value>...] so that the folders differ,
+//                    and labelled "<label or method> key=value..." so that plots show one
+//                    curve per point (a config without a label swept over methods alone keeps
+//                    the method names)
 //   --jobs J         runs at a time (default 1)
 //   key=value        overrides for every run (e.g. a profile's settings: epochs=2 workers=1)
 //

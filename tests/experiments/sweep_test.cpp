@@ -224,7 +224,14 @@ TEST_F(SweepTest, PlansTheProductOfSettingsTimesSeedsWithDistinctNames) {
   // The last setting varies fastest, the seeds fastest of all.
   EXPECT_EQ(points[0].overrides,
             (std::vector<std::string>{"epochs=2", "seed=1", "method=none", "updates_per_cycle=2",
-                                      "name=tiny_method-none_updates_per_cycle-2"}));
+                                      "name=tiny_method-none_updates_per_cycle-2",
+                                      "label='nsr method=none updates_per_cycle=2'"}));
+  // Each point is its own curve: the config's method (it has no label), then the settings.
+  EXPECT_EQ(points[7].config.label, "nsr method=nsr updates_per_cycle=3");
+  // A label-less config swept over methods alone keeps the method names.
+  const std::vector<SweepPoint> methods =
+      plan_sweep(config_, {1}, {parse_sweep_setting("method=none,nsr")}, {});
+  EXPECT_EQ(methods[0].config.label, "");
   EXPECT_EQ(points[1].config.seed, 2u);
   EXPECT_EQ(points[2].config.updates_per_cycle, 3);
   EXPECT_EQ(points[7].config.method, "nsr");
