@@ -224,8 +224,9 @@ void read_config(const fs::path& folder, RunResults& run) {
   if (!config.IsMap()) throw std::runtime_error(path.string() + ": expected a map of keys");
   // The curve a run belongs to: its label, or its method when it has none.
   run.method = *string_key(path, config, "method", true);
-  if (const auto label = string_key(path, config, "label", false); label && !label->empty())
-    run.method = *label;
+  // (an empty label, as to_yaml writes an unset one, means none)
+  if (const YAML::Node label = config["label"]; label.IsScalar() && !label.Scalar().empty())
+    run.method = label.Scalar();
   run.task = *string_key(path, config, "task", true);
   fs::path absolute = fs::absolute(folder).lexically_normal();
   if (!absolute.has_filename()) absolute = absolute.parent_path();  // a trailing '/'

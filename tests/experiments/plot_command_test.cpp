@@ -375,6 +375,15 @@ TEST_F(PlotCommandTest, RunResultsReadsConfigAndEvaluations) {
   const experiments::RunResults bare = experiments::read_run_results(run_folder("push_none", 1));
   EXPECT_EQ(bare.name, "push_none");
   EXPECT_EQ(bare.seed, 1);
+
+  // The curve is the label when there is one; an empty label (to_yaml's unset one) is none.
+  write_file(run_folder("push_none", 1) / "config.yaml",
+             "task: FetchPush\nmethod: none\nlabel: \"DDPG-HER 3x updates\"\n");
+  EXPECT_EQ(experiments::read_run_results(run_folder("push_none", 1)).method,
+            "DDPG-HER 3x updates");
+  write_file(run_folder("push_none", 1) / "config.yaml",
+             "task: FetchPush\nmethod: none\nlabel: \"\"\n");
+  EXPECT_EQ(experiments::read_run_results(run_folder("push_none", 1)).method, "none");
 }
 
 // The subcommand's options bind to PlotArguments.
