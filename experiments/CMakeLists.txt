@@ -12,7 +12,7 @@ add_library(nsr_experiments STATIC ${NSR_EXPERIMENTS_SOURCES})
 target_include_directories(nsr_experiments PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_features(nsr_experiments PUBLIC cxx_std_20)
 target_compile_definitions(nsr_experiments PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
-target_link_libraries(nsr_experiments PUBLIC nsr_rl nsr_sim yaml-cpp)
+target_link_libraries(nsr_experiments PUBLIC nsr_rl nsr_sim nsr_render yaml-cpp)
 
 # ---------------------------------------------------------------------------------------------
 # nsr_cli: the commands
@@ -23,7 +23,7 @@ target_include_directories(nsr_cli PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_features(nsr_cli PUBLIC cxx_std_20)
 target_compile_definitions(nsr_cli PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
 target_link_libraries(nsr_cli
-  PUBLIC nsr_experiments nsr_sim Eigen3::Eigen
+  PUBLIC nsr_experiments nsr_sim nsr_render Eigen3::Eigen
   PRIVATE CLI11::CLI11
 )
 

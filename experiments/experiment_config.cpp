@@ -456,6 +456,13 @@ const std::vector<KeySpec>& key_specs() {
     keys.push_back(integer_key("threads", &C::threads, 1));
     keys.push_back(integer_key("checkpoint_every_epochs", &C::checkpoint_every_epochs, 1));
     keys.push_back(boolean_key("checkpoint_buffers", &C::checkpoint_buffers));
+    // ---------------------------------------------------------------- videos
+    keys.push_back(integer_key("video_every_epochs", &C::video_every_epochs, 0));
+    keys.push_back(integer_key("video_episodes", &C::video_episodes, 1));
+    keys.push_back(choice_key("video_camera", &C::video_camera, "camera", [] {
+      return std::vector<std::string>{"default", "front", "side", "top"};
+    }));
+    keys.push_back(boolean_key("video_required", &C::video_required));
     return keys;
   }();
   return specs;

@@ -30,7 +30,7 @@ struct ExperimentConfig {
   std::string runs_dir = "runs";    // `runs_dir` (relative to the working directory)
   std::string task = "FetchPush";   // `task`: a sim task id (FetchReach, FetchPushDense, ...)
   std::string method = "nsr";  // `method`: none|nsr|nsr_zscore|mean|random|random_scalar|counts
-  std::string label;  // `label`: the curve's name in plots (empty: the method)
+  std::string label;           // `label`: the curve's name in plots (empty: the method)
   std::uint64_t seed = 0;      // `seed`
   // ------------------------------------------------------------------ the loop
   int workers = 1;                        // `workers`: in-process workers (per MPI process)
@@ -67,6 +67,14 @@ struct ExperimentConfig {
                                     // and on Ctrl-C)
   bool checkpoint_buffers = true;   // `checkpoint_buffers`: replay buffers in checkpoints
                                     // (needed for a bit-identical resume)
+
+  // ------------------------------------------------------------------ videos
+  int video_every_epochs = 0;  // `video_every_epochs`: an evaluation video after every
+                               // this many epochs (0: none), videos/rl-video-episode-<i>.mp4
+  int video_episodes = 1;      // `video_episodes`: episodes per video
+  std::string video_camera = "default";  // `video_camera`: default|front|side|top
+  bool video_required = true;            // `video_required`: a rendering or encoding failure stops
+                                         // training (false: a warning, and training goes on)
 
   // Where this config came from (the top file), for messages.
   std::string source_file;

@@ -13,3 +13,5 @@ updates_per_cycle: 40
 batch_size: 256
 evaluate_every_cycle_epochs: 1
 threads: 2
+# One evaluation video at the end: runs/quickstart/seed0/videos/rl-video-episode-320.mp4
+video_every_epochs: 8

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "experiments/episode_video.h"
 #include "experiments/progress_log.h"
 #include "experiments/tensorboard_writer.h"
 #include "rl/checkpoint.h"
@@ -74,6 +75,34 @@ void TrainingRun::checkpoint() {
                        config_.checkpoint_buffers);
 }
 
+void TrainingRun::record_video(const rl::CycleReport& report) {
+  // Gymnasium's RecordVideo names: the index is the training episodes so far.
+  const std::filesystem::path path =
+      folder_.path() / "videos" / ("rl-video-episode-" + std::to_string(report.episodes) + ".mp4");
+  try {
+    std::filesystem::create_directories(path.parent_path());
+    if (!video_env_) video_env_ = sim::make_fetch_env(config_.task);
+    VideoSettings settings;
+    settings.camera = config_.video_camera;
+    const double success = record_episode_video(
+        *video_env_,
+        [this](const rl::GoalObservation& observation, Eigen::Ref<Eigen::VectorXd> action) {
+          trainer_->act(observation, action);
+        },
+        config_.video_episodes, rl::derived_seed(config_.seed, 0x766964656full, report.epoch),
+        config_.reset_rejection, settings, path.string());
+    char line[256];
+    std::snprintf(line, sizeof line, "video %s: %d episodes, success %.2f", path.string().c_str(),
+                  config_.video_episodes, success);
+    log(line);
+  } catch (const std::exception& e) {
+    if (config_.video_required)
+      throw std::runtime_error(std::string(e.what()) +
+                               " (set video_required: false to train on without videos)");
+    log(std::string("warning: no video: ") + e.what());
+  }
+}
+
 bool TrainingRun::run(const std::atomic<bool>& stop,
                       const std::function<void(const RunProgress&)>& on_cycle) {
   const auto start = std::chrono::steady_clock::now();
@@ -111,6 +140,9 @@ bool TrainingRun::run(const std::atomic<bool>& stop,
     if (epoch_done && (report.epoch + 1) % config_.checkpoint_every_epochs == 0 &&
         !trainer_->finished())
       checkpoint();
+    if (epoch_done && rank_ == 0 && config_.video_every_epochs > 0 &&
+        (report.epoch + 1) % config_.video_every_epochs == 0)
+      record_video(report);
     if (on_cycle) {
       RunProgress progress;
       progress.report = &report;

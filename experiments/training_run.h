@@ -16,6 +16,10 @@
 #include "rl/reducer.h"
 #include "rl/trainer.h"
 
+namespace nsr::sim {
+class FetchEnv;
+}  // namespace nsr::sim
+
 namespace nsr::experiments {
 
 class ProgressLog;
@@ -55,6 +59,8 @@ class TrainingRun {
   void log(const std::string& line);
   // Writes this rank's checkpoint.
   void checkpoint();
+  // Records the evaluation video after the epoch of `report` (rank 0).
+  void record_video(const rl::CycleReport& report);
 
   ExperimentConfig config_;
   RunFolder folder_;
@@ -64,6 +70,7 @@ class TrainingRun {
   std::unique_ptr<rl::Trainer> trainer_;
   std::unique_ptr<ProgressLog> progress_;           // rank 0 only
   std::unique_ptr<TensorBoardWriter> tensorboard_;  // rank 0 only
+  std::unique_ptr<sim::FetchEnv> video_env_;        // the videos' own env (rank 0)
   bool resumed_ = false;
   double last_success_rate_ = -1.0;
 };

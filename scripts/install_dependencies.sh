@@ -16,6 +16,12 @@ packages=(
   liburdfdom-dev    # URDF parsing
   libtinyxml-dev    # the XML parser under urdfdom (error positions)
   libassimp-dev     # mesh loading
+  libosmesa6-dev    # off-screen OpenGL on the CPU (render/)
+  libpng-dev        # PNG output (render/)
+  libavcodec-dev    # H.264 encoding and decoding of episode videos (render/video_encoder)
+  libavformat-dev   # MP4 muxing and demuxing (render/video_encoder)
+  libswscale-dev    # RGB24 to YUV420P conversion (render/video_encoder)
+  libavutil-dev     # FFmpeg's utilities (render/video_encoder)
   libyaml-cpp-dev
   libcli11-dev      # the nsr command line
   libgtest-dev

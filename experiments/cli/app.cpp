@@ -17,8 +17,10 @@
 #include "experiments/cli/eval_command.h"
 #include "experiments/cli/fk_command.h"
 #include "experiments/cli/plot_command.h"
+#include "experiments/cli/render_command.h"
 #include "experiments/cli/reproduce_command.h"
 #include "experiments/cli/rollout_command.h"
+#include "experiments/cli/snapshot_command.h"
 #include "experiments/cli/sweep_command.h"
 #include "experiments/cli/train_command.h"
 #include "experiments/experiment_config.h"
@@ -97,6 +99,10 @@ int run_nsr_unguarded(int argc, char** argv, std::ostream& out, std::ostream& er
   train_args.interactive = &out == &std::cout && isatty(STDOUT_FILENO);
   SweepArguments sweep_args;
   CLI::App* const sweep = add_sweep_command(app, sweep_args);
+  SnapshotArguments snapshot_args;
+  CLI::App* const snapshot = add_snapshot_command(app, snapshot_args);
+  RenderArguments render_args;
+  CLI::App* const render = add_render_command(app, render_args);
   ReproduceArguments reproduce_args;
   CLI::App* const reproduce = add_reproduce_command(app, reproduce_args);
   EvalArguments eval_args;
@@ -141,6 +147,8 @@ int run_nsr_unguarded(int argc, char** argv, std::ostream& out, std::ostream& er
     if (train->parsed()) return run_train_command(train_args, out, err);
     if (sweep->parsed()) return run_sweep_command(sweep_args, out, err);
     if (reproduce->parsed()) return run_reproduce_command(reproduce_args, out, err);
+    if (snapshot->parsed()) return run_snapshot_command(snapshot_args, out);
+    if (render->parsed()) return run_render_command(render_args, out);
     if (eval->parsed()) return run_eval_command(eval_args, out);
     if (plot->parsed()) return run_plot_command(plot_args, out, err);
     return report(err, prefix, "no command ran (see nsr --help)", kUsageExitCode);

@@ -108,6 +108,10 @@ ExperimentConfig unusual_config() {
   config.threads = 16;
   config.checkpoint_every_epochs = 9;
   config.checkpoint_buffers = false;
+  config.video_every_epochs = 3;
+  config.video_episodes = 2;
+  config.video_camera = "top";
+  config.video_required = false;
   return config;
 }
 
@@ -155,9 +159,9 @@ TEST_F(ExperimentConfigTest, DefaultsAreTheNsrReferenceSettingsOfFetchPush) {
 
 TEST_F(ExperimentConfigTest, KeysAreEveryFieldOnceInToYamlOrder) {
   const std::vector<std::string>& keys = experiment_config_keys();
-  EXPECT_EQ(keys.size(), 35u);  // every ExperimentConfig field but source_file
+  EXPECT_EQ(keys.size(), 39u);  // every ExperimentConfig field but source_file
   EXPECT_EQ(keys.front(), "name");
-  EXPECT_EQ(keys.back(), "checkpoint_buffers");
+  EXPECT_EQ(keys.back(), "video_required");
   for (const char* absent : {"base", "source_file"})
     EXPECT_EQ(std::count(keys.begin(), keys.end(), absent), 0) << absent;
 

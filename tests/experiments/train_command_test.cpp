@@ -17,6 +17,7 @@
 #include "experiments/experiment_config.h"
 #include "experiments/progress_log.h"
 #include "experiments/tensorboard_writer.h"
+#include "render/video_encoder.h"
 #include "tests/experiments/run_in_process.h"
 
 namespace nsr::cli {
@@ -161,6 +162,43 @@ TEST_F(TrainCommandTest, CtrlCStopsAfterACheckpointAndResumeContinues) {
   const std::string text((std::istreambuf_iterator<char>(log)), {});
   EXPECT_NE(text.find("stopped at cycle"), std::string::npos) << text;
   EXPECT_NE(text.find("resumed at cycle"), std::string::npos) << text;
+}
+
+// Evaluation videos on the config's schedule, with Gymnasium's RecordVideo names; a failing
+// video stops training unless video_required is false.
+TEST_F(TrainCommandTest, EvaluationVideosOnTheSchedule) {
+  const auto result = run({"train", tiny_config(2), "video_every_epochs=1", "video_episodes=2"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  std::vector<fs::path> videos;
+  for (const auto& entry : fs::directory_iterator(run_folder() / "videos"))
+    videos.push_back(entry.path());
+  std::sort(videos.begin(), videos.end());
+  ASSERT_EQ(videos.size(), 2u);
+  EXPECT_EQ(videos[0].filename(), "rl-video-episode-2.mp4");  // after 2 training episodes
+  EXPECT_EQ(videos[1].filename(), "rl-video-episode-4.mp4");
+  const render::VideoInfo info = render::probe_video(videos[0].string());
+  EXPECT_EQ(info.frame_count, 2 * 51);
+  EXPECT_EQ(info.width, 640);
+  EXPECT_EQ(info.height, 480);
+
+  // A file where the videos folder would be: the video cannot be written.
+  fs::remove_all(folder_ / "runs");
+  fs::create_directories(run_folder());
+  std::ofstream(run_folder() / "videos") << "not a folder";
+  const std::string config = tiny_config(1);
+  // (the run folder must be new: only the blocking file is there)
+  const auto failed = run({"train", config, "video_every_epochs=1"});
+  EXPECT_EQ(failed.exit_code, 1);
+  EXPECT_NE(failed.err.find("video_required: false"), std::string::npos) << failed.err;
+  fs::remove_all(folder_ / "runs");
+  fs::create_directories(run_folder());
+  std::ofstream(run_folder() / "videos") << "not a folder";
+  const auto tolerated = run({"train", config, "video_every_epochs=1", "video_required=false"});
+  EXPECT_EQ(tolerated.exit_code, 0) << tolerated.err;
+  std::ifstream log(run_folder() / "train.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), {});
+  EXPECT_NE(text.find("warning: no video"), std::string::npos) << text;
+  EXPECT_TRUE(fs::exists(run_folder() / "finished"));
 }
 
 TEST_F(TrainCommandTest, ResumeNeedsARunFolder) {

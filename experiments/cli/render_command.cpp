@@ -1,0 +1,133 @@
+#include "experiments/cli/render_command.h"
+
+#include <CLI/CLI.hpp>
+#include <climits>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <random>
+
+#include "experiments/cli/arguments.h"
+#include "experiments/episode_video.h"
+#include "experiments/experiment_config.h"
+#include "experiments/run_folder.h"
+#include "render/camera.h"
+#include "rl/checkpoint.h"
+#include "rl/trainer.h"
+#include "sim/fetch_env.h"
+#include "sim/scripted_policy.h"
+
+namespace nsr::cli {
+
+namespace {
+
+// Largest accepted video width or height (pixels).
+constexpr int kMaxVideoSize = 4096;
+
+// Width and height of "WxH", both even; throws UsageError.
+std::pair<int, int> parse_video_size(const std::string& text) {
+  const std::size_t x = text.find_first_of("xX");
+  if (x == std::string::npos)
+    throw UsageError("--size: expected WxH (e.g. 640x480), got '" + text + "'");
+  const int width = parse_integer("--size", text.substr(0, x), 2, kMaxVideoSize);
+  const int height = parse_integer("--size", text.substr(x + 1), 2, kMaxVideoSize);
+  if (width % 2 != 0 || height % 2 != 0)
+    throw UsageError("--size: width and height must be even for H.264 yuv420p, got '" + text + "'");
+  return {width, height};
+}
+
+}  // namespace
+
+CLI::App* add_render_command(CLI::App& app, RenderArguments& args) {
+  CLI::App* render = app.add_subcommand(
+      "render", "Render episodes of a trained (or scripted/random) policy to an MP4 video");
+  render->add_option("checkpoint", args.checkpoint, "a run's checkpoint.ckpt or its run folder");
+  render->add_option("--env", args.env, "task id, for --policy without a checkpoint");
+  render->add_option("--policy", args.policy, "scripted (default) or random, without a checkpoint");
+  render->add_option("--episodes", args.episodes, "episodes (default 1)");
+  render->add_option("--seed", args.seed, "episode e is reset with seed S + e (default 1000000)");
+  render->add_option("--camera", args.camera, "default, front, side or top");
+  render->add_option("--size", args.size, "video size WxH, even (default 640x480)");
+  render->add_option("--out", args.out, "the MP4 to write")->required();
+  return render;
+}
+
+int run_render_command(const RenderArguments& args, std::ostream& out) {
+  const int episodes = parse_integer("--episodes", args.episodes, 1, 10000);
+  const int seed = parse_integer("--seed", args.seed, 0, INT_MAX);
+  experiments::VideoSettings settings;
+  std::tie(settings.width, settings.height) = parse_video_size(args.size);
+  try {
+    render::Camera::named(args.camera);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--camera: ") + e.what());
+  }
+  settings.camera = args.camera;
+  if (args.out.empty()) throw UsageError("--out: empty file name");
+  if (args.checkpoint && args.env)
+    throw UsageError("--env is for --policy without a checkpoint (a run knows its task)");
+  if (!args.checkpoint && !args.env)
+    throw UsageError("a CHECKPOINT (or RUN_DIR) or --env is needed");
+
+  std::unique_ptr<sim::FetchEnv> env;
+  std::unique_ptr<rl::Trainer> trainer;
+  std::unique_ptr<sim::ScriptedPolicy> scripted;
+  std::mt19937_64 random_actions{std::uint64_t(seed)};
+  std::optional<double> reset_rejection;
+  experiments::VideoPolicy policy;
+  if (args.checkpoint) {
+    // A trained policy: the run's config builds its trainer, the checkpoint restores it.
+    std::filesystem::path checkpoint = *args.checkpoint;
+    if (std::filesystem::is_directory(checkpoint))
+      checkpoint = experiments::RunFolder(checkpoint).checkpoint_file();
+    if (!std::filesystem::exists(checkpoint))
+      throw std::runtime_error(checkpoint.string() + ": no such checkpoint");
+    experiments::ExperimentConfig config =
+        experiments::RunFolder(checkpoint.parent_path()).load_config();
+    config.threads = 1;
+    trainer = std::make_unique<rl::Trainer>(experiments::to_trainer_settings(config),
+                                            [&](int) { return sim::make_fetch_env(config.task); });
+    rl::read_checkpoint(checkpoint.string(), *trainer);
+    env = sim::make_fetch_env(config.task);
+    reset_rejection = config.reset_rejection;
+    policy = [&](const rl::GoalObservation& observation, Eigen::Ref<Eigen::VectorXd> action) {
+      trainer->act(observation, action);
+    };
+  } else {
+    try {
+      env = sim::make_fetch_env(*args.env);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--env: ") + e.what());
+    }
+    if (args.policy == "scripted") {
+      try {
+        scripted = sim::make_scripted_policy(env->config().kind);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--policy scripted: ") + e.what());
+      }
+      policy = [&](const rl::GoalObservation& observation, Eigen::Ref<Eigen::VectorXd> action) {
+        action = scripted->act(observation);
+      };
+    } else if (args.policy == "random") {
+      policy = [&](const rl::GoalObservation&, Eigen::Ref<Eigen::VectorXd> action) {
+        for (Eigen::Index i = 0; i < action.size(); ++i)
+          action[i] = 2.0 * double(random_actions() >> 11) * 0x1.0p-53 - 1.0;
+      };
+    } else {
+      throw UsageError("--policy: expected scripted or random, got '" + args.policy + "'");
+    }
+  }
+  const double success = experiments::record_episode_video(
+      *env, policy, episodes, std::uint64_t(seed), reset_rejection, settings, args.out, [&] {
+        if (scripted) scripted->reset();
+      });
+  char line[512];
+  std::snprintf(line, sizeof line, "wrote %s (%d episodes, %d frames, success_rate %.4f)\n",
+                args.out.c_str(), episodes, episodes * (env->spec().max_episode_steps + 1),
+                success);
+  out << line;
+  return 0;
+}
+
+}  // namespace nsr::cli

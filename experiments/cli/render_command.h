@@ -1,0 +1,37 @@
+#pragma once
+// `nsr render CHECKPOINT|RUN_DIR [--episodes N] [--seed S] [--camera NAME] [--size WxH]
+// --out FILE.mp4` and `nsr render --env ENV --policy scripted|random ...`: episodes of a trained
+// (deterministic) or scripted/random policy, rendered off-screen into one MP4 video (H.264,
+// yuv420p, 25 fps, 51 frames per episode: the state after reset, then one per step).
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+namespace CLI {
+class App;
+}  // namespace CLI
+
+namespace nsr::cli {
+
+// The arguments of `nsr render` as typed.
+struct RenderArguments {
+  std::optional<std::string> checkpoint;  // CHECKPOINT or RUN_DIR (a trained policy)
+  std::optional<std::string> env;         // --env ENV (with --policy, without a checkpoint)
+  std::string policy = "scripted";        // --policy scripted|random
+  std::string episodes = "1";             // --episodes N
+  std::string seed = "1000000";           // --seed S: episode e is reset with S + e
+  std::string camera = "default";         // --camera default|front|side|top
+  std::string size = "640x480";           // --size WxH (even)
+  std::string out;                        // --out FILE.mp4
+};
+
+// Adds the `render` subcommand to `app`, binding its options to `args`.
+CLI::App* add_render_command(CLI::App& app, RenderArguments& args);
+
+// Runs `nsr render`: prints "wrote FILE (N episodes, F frames, success_rate X)". Throws
+// UsageError on bad values and std::runtime_error when the checkpoint, OSMesa or the encoder
+// fails.
+int run_render_command(const RenderArguments& args, std::ostream& out);
+
+}  // namespace nsr::cli

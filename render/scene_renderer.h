@@ -1,0 +1,48 @@
+#pragma once
+// Draws scene snapshots of sim/ off screen with OSMesa: Blinn-Phong lighting from one
+// directional light plus ambient, a shadow map, 4x MSAA and sRGB output, read back as RGB8.
+
+#include <memory>
+#include <string>
+#include <unordered_map>
+
+#include "render/camera.h"
+#include "render/image.h"
+#include "render/osmesa_context.h"
+#include "sim/scene_snapshot.h"
+
+namespace nsr::render {
+
+// Renders snapshots of one scene: each mesh file is loaded (assimp) and uploaded once, by
+// path, as are the unit box, cylinder and sphere; a frame only sets poses. Owns its OSMesa
+// context; use it from one thread at a time. Frames of the same snapshot, camera and size are
+// bit-identical.
+class SceneRenderer {
+ public:
+  // Creates the context and the shaders; throws std::runtime_error when OSMesa or the shaders
+  // fail.
+  SceneRenderer();
+  ~SceneRenderer();
+  SceneRenderer(const SceneRenderer&) = delete;
+  SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+  // The snapshot seen by `camera` in a width x height image (row 0 at the top). Throws
+  // std::invalid_argument on a size below 1 or above the GL limit, std::runtime_error when a
+  // mesh file cannot be loaded (naming it) or GL fails.
+  Image render(const sim::SceneSnapshot& snapshot, const Camera& camera, int width, int height);
+
+  // Largest accepted width or height (GL_MAX_RENDERBUFFER_SIZE, and at most 16384).
+  int max_size() const { return max_size_; }
+
+ private:
+  struct Resources;                         // GL objects (shaders, meshes, framebuffers)
+  std::unique_ptr<OsmesaContext> context_;  // first in, last out
+  std::unique_ptr<Resources> resources_;
+  int max_size_ = 0;
+};
+
+// Renders one snapshot with a fresh renderer (convenient, slower for many frames).
+Image render_snapshot(const sim::SceneSnapshot& snapshot, const Camera& camera, int width,
+                      int height);
+
+}  // namespace nsr::render
