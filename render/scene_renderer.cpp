@@ -24,7 +24,10 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 
 constexpr int kSamples = 4;                              // MSAA samples (fewer if GL allows fewer)
-constexpr int kShadowMapSize = 2048;                     // texels per side of the shadow map
+// Texels per side of the shadow map. The light's frustum is fitted to the scene's bounds in
+// light space (not a bounding sphere), so 1024 texels give about the texel density 2048 gave
+// over the sphere, at a quarter of the fill and clear cost (the largest fixed cost per frame).
+constexpr int kShadowMapSize = 1024;
 constexpr int kSphereSlices = 32;                        // around z
 constexpr int kSphereStacks = 16;                        // pole to pole
 constexpr int kCylinderSlices = 32;                      // around z
@@ -63,18 +66,21 @@ void main() {
   gl_Position = view_projection * w;
 }
 )";
-constexpr const char* kLitFragment = R"(#version 330 core
+// Per-fragment work dominates the frame on llvmpipe (every sample of 4x MSAA runs through it), so
+// the shader is kept lean: the base colour arrives already linear (converted once per draw on
+// the CPU), the shadow map's texel size is a constant (SHADOW_MAP_SIZE, defined by
+// lit_fragment_source()), and the PCF is four bilinear comparison
+// taps on a 2x2 grid one texel apart (each tap blends 2x2 texels, so the kernel still spans
+// the 3x3 texels of the former nine taps, with smoother weights).
+constexpr const char* kLitFragment = R"(
 in vec3 world_position;
 in vec3 world_normal;
 in vec4 light_position;
-uniform vec4 colour;
+uniform vec3 linear_colour;
 uniform vec3 light_direction;
 uniform vec3 eye;
 uniform sampler2DShadow shadow_map;
 out vec4 fragment;
-vec3 to_linear(vec3 c) {
-  return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), c));
-}
 vec3 to_srgb(vec3 c) {
   c = clamp(c, 0.0, 1.0);
   return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
@@ -82,27 +88,31 @@ vec3 to_srgb(vec3 c) {
 float lit_fraction(float n_dot_l) {
   vec3 p = light_position.xyz / light_position.w * 0.5 + 0.5;
   if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;
-  float bias = mix(0.0015, 0.0004, n_dot_l);
-  vec2 texel = 1.0 / vec2(textureSize(shadow_map, 0));
-  float sum = 0.0;
-  for (int i = -1; i <= 1; ++i)
-    for (int j = -1; j <= 1; ++j)
-      sum += texture(shadow_map, vec3(p.xy + vec2(i, j) * texel, p.z - bias));
-  return sum / 9.0;
+  float z = p.z - mix(0.0015, 0.0004, n_dot_l);
+  vec2 d = vec2(0.5 / float(SHADOW_MAP_SIZE));
+  return 0.25 * (texture(shadow_map, vec3(p.x - d.x, p.y - d.y, z)) +
+                 texture(shadow_map, vec3(p.x + d.x, p.y - d.y, z)) +
+                 texture(shadow_map, vec3(p.x - d.x, p.y + d.y, z)) +
+                 texture(shadow_map, vec3(p.x + d.x, p.y + d.y, z)));
 }
 void main() {
   vec3 n = normalize(world_normal);
   vec3 v = normalize(eye - world_position);
   if (dot(n, v) < 0.0) n = -n;  // two-sided: meshes of any winding
-  vec3 base = to_linear(colour.rgb);
   float n_dot_l = max(dot(n, light_direction), 0.0);
   float lit = n_dot_l > 0.0 ? lit_fraction(n_dot_l) : 0.0;
   vec3 h = normalize(light_direction + v);
   float specular = n_dot_l > 0.0 ? pow(max(dot(n, h), 0.0), 64.0) : 0.0;
-  vec3 c = base * (0.25 + 0.85 * n_dot_l * lit) + vec3(0.15 * specular * lit);
+  vec3 c = linear_colour * (0.25 + 0.85 * n_dot_l * lit) + vec3(0.15 * specular * lit);
   fragment = vec4(to_srgb(c), 1.0);
 }
 )";
+
+// The lit fragment shader's full source, with the shadow map's size as a constant.
+std::string lit_fragment_source() {
+  return "#version 330 core\n#define SHADOW_MAP_SIZE " + std::to_string(kShadowMapSize) + "\n" +
+         kLitFragment;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Geometry
@@ -300,16 +310,28 @@ void check_framebuffer(const GlApi& gl, GLenum target, const char* what) {
                              std::to_string(status));
 }
 
+// The sRGB colour `c` in linear light (the standard sRGB transfer function, per channel).
+Eigen::Vector3f to_linear(const Eigen::Vector4d& c) {
+  Eigen::Vector3f out;
+  for (int i = 0; i < 3; ++i) {
+    const double x = c[i];
+    out[i] = static_cast<float>(x < 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4));
+  }
+  return out;
+}
+
 // Column-major floats of `m` for glUniformMatrix*.
 Eigen::Matrix4f to_float(const Eigen::Matrix4d& m) { return m.cast<float>(); }
 
 // Orthographic projection of the box [l, r] x [b, t] x [-n, -f] (OpenGL).
-Eigen::Matrix4d orthographic(double half_width, double near, double far) {
+Eigen::Matrix4d orthographic(double l, double r, double b, double t, double n, double f) {
   Eigen::Matrix4d P = Eigen::Matrix4d::Identity();
-  P(0, 0) = 1.0 / half_width;
-  P(1, 1) = 1.0 / half_width;
-  P(2, 2) = -2.0 / (far - near);
-  P(2, 3) = -(far + near) / (far - near);
+  P(0, 0) = 2.0 / (r - l);
+  P(1, 1) = 2.0 / (t - b);
+  P(2, 2) = -2.0 / (f - n);
+  P(0, 3) = -(r + l) / (r - l);
+  P(1, 3) = -(t + b) / (t - b);
+  P(2, 3) = -(f + n) / (f - n);
   return P;
 }
 
@@ -340,7 +362,7 @@ struct SceneRenderer::Resources {
   GLuint shadow_program = 0, lit_program = 0;
   GLint shadow_mvp = -1;
   GLint model = -1, normal_matrix = -1, view_projection = -1, light_view_projection = -1;
-  GLint colour = -1, light_direction = -1, eye = -1, shadow_map = -1;
+  GLint linear_colour = -1, light_direction = -1, eye = -1, shadow_map = -1;
   GpuMesh box, cylinder, sphere;
   std::unordered_map<std::string, GpuMesh> meshes;  // by path
   GLuint shadow_fbo = 0, shadow_texture = 0;
@@ -355,12 +377,12 @@ SceneRenderer::SceneRenderer()
   Resources& r = *resources_;
   r.shadow_program = link(gl, kShadowVertex, kShadowFragment);
   r.shadow_mvp = gl.GetUniformLocation(r.shadow_program, "light_mvp");
-  r.lit_program = link(gl, kLitVertex, kLitFragment);
+  r.lit_program = link(gl, kLitVertex, lit_fragment_source().c_str());
   r.model = gl.GetUniformLocation(r.lit_program, "model");
   r.normal_matrix = gl.GetUniformLocation(r.lit_program, "normal_matrix");
   r.view_projection = gl.GetUniformLocation(r.lit_program, "view_projection");
   r.light_view_projection = gl.GetUniformLocation(r.lit_program, "light_view_projection");
-  r.colour = gl.GetUniformLocation(r.lit_program, "colour");
+  r.linear_colour = gl.GetUniformLocation(r.lit_program, "linear_colour");
   r.light_direction = gl.GetUniformLocation(r.lit_program, "light_direction");
   r.eye = gl.GetUniformLocation(r.lit_program, "eye");
   r.shadow_map = gl.GetUniformLocation(r.lit_program, "shadow_map");
@@ -445,7 +467,7 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
     const GpuMesh* mesh;
     Eigen::Matrix4d model;
     Eigen::Matrix3f normal_matrix;
-    Eigen::Vector4f colour;
+    Eigen::Vector3f linear_colour;  // the visual's sRGB colour in linear light
   };
   std::vector<Draw> draws;
   draws.reserve(snapshot.visuals.size());
@@ -483,7 +505,7 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
     draw.model = visual.X_WV.matrix() *
                  Eigen::Vector4d(scale.x(), scale.y(), scale.z(), 1.0).asDiagonal().toDenseMatrix();
     draw.normal_matrix = draw.model.topLeftCorner<3, 3>().inverse().transpose().cast<float>();
-    draw.colour = visual.rgba.cast<float>();
+    draw.linear_colour = to_linear(visual.rgba);
     draws.push_back(draw);
     for (int corner = 0; corner < 8; ++corner) {
       const Eigen::Vector3d p_M((corner & 1) ? mesh->max.x() : mesh->min.x(),
@@ -495,8 +517,9 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
     }
   }
 
-  // The light: a directional light from above, slightly from the robot's front left; its
-  // orthographic view covers the scene's bounding sphere.
+  // The light: a directional light from above, slightly from the robot's front left. Its
+  // orthographic view is the box of the scene's bounds in light space (with a small margin),
+  // which puts the shadow map's texels where the scene is.
   const Eigen::Vector3d towards_light = Eigen::Vector3d(0.35, 0.25, 1.0).normalized();
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = 1.0;
@@ -504,9 +527,24 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
     centre = 0.5 * (scene_min + scene_max);
     radius = std::max(0.5 * (scene_max - scene_min).norm(), 1e-3);
   }
+  const Eigen::Matrix4d light_view = look_at(centre + 2.0 * radius * towards_light, centre);
+  Eigen::Vector3d light_min = Eigen::Vector3d::Constant(INFINITY);
+  Eigen::Vector3d light_max = Eigen::Vector3d::Constant(-INFINITY);
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d p_W((corner & 1) ? scene_max.x() : scene_min.x(),
+                              (corner & 2) ? scene_max.y() : scene_min.y(),
+                              (corner & 4) ? scene_max.z() : scene_min.z());
+    const Eigen::Vector3d p_L = (light_view * (draws.empty() ? centre : p_W).homogeneous()).head<3>();
+    light_min = light_min.cwiseMin(p_L);
+    light_max = light_max.cwiseMax(p_L);
+  }
+  const double margin = 0.01 * radius;
+  light_min.array() -= margin;
+  light_max.array() += margin;
   const Eigen::Matrix4d light_view_projection =
-      orthographic(radius, 0.0, 4.0 * radius) *
-      look_at(centre + 2.0 * radius * towards_light, centre);
+      orthographic(light_min.x(), light_max.x(), light_min.y(), light_max.y(), -light_max.z(),
+                   -light_min.z()) *
+      light_view;
 
   gl.Enable(GL_DEPTH_TEST);
   gl.Disable(GL_CULL_FACE);
@@ -548,7 +586,7 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
     const Eigen::Matrix4f model = to_float(draw.model);
     gl.UniformMatrix4fv(r.model, 1, GL_FALSE, model.data());
     gl.UniformMatrix3fv(r.normal_matrix, 1, GL_FALSE, draw.normal_matrix.data());
-    gl.Uniform4fv(r.colour, 1, draw.colour.data());
+    gl.Uniform3fv(r.linear_colour, 1, draw.linear_colour.data());
     gl.BindVertexArray(draw.mesh->vao);
     gl.DrawElements(GL_TRIANGLES, draw.mesh->index_count, GL_UNSIGNED_INT, nullptr);
   }
