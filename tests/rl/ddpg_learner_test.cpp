@@ -31,9 +31,14 @@
 #include "rl/tensor.h"
 #include "rl/thread_pool.h"
 #include "rl/update_batch.h"
+#include "tests/rl/gradient_check.h"
 
 namespace nsr::rl {
 namespace {
+
+using test_support::activate;
+using test_support::finite_differences;
+using test_support::relative_error;
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -84,19 +89,6 @@ UpdateBatch make_batch(bool distinct_weights, std::uint64_t seed = 77) {
     fill_uniform(batch.actor_weights, random, 0.5, 2.0);
   }
   return batch;
-}
-
-// act(Z) in double.
-MatrixXd activate(Activation activation, const MatrixXd& z) {
-  switch (activation) {
-    case Activation::kIdentity:
-      return z;
-    case Activation::kRelu:
-      return z.cwiseMax(0.0);
-    case Activation::kTanh:
-      return z.array().tanh().matrix();
-  }
-  return z;
 }
 
 // An MLP in double from its own description: input -> hidden x hidden_layers -> output, relu
@@ -200,36 +192,6 @@ struct Reference {
   MatrixXd x, x_next, a;
   VectorXd r, wc, wa, y;
 };
-
-// Central differences of `loss` at `p`, step 1e-6 relative (at least 1e-6), in double.
-VectorXd finite_differences(const std::function<double(const VectorXd&)>& loss, VectorXd p) {
-  VectorXd gradient(p.size());
-  for (Eigen::Index i = 0; i < p.size(); ++i) {
-    const double p0 = p[i];
-    const double h = 1e-6 * std::max(1.0, std::abs(p0));
-    p[i] = p0 + h;
-    const double plus = loss(p);
-    const double up = p[i];
-    p[i] = p0 - h;
-    const double minus = loss(p);
-    const double down = p[i];
-    p[i] = p0;
-    gradient[i] = (plus - minus) / (up - down);
-  }
-  return gradient;
-}
-
-// The largest element-wise relative error of a gradient against a reference, each element
-// relative to max(|reference|, 1e-3 * max |reference|).
-double relative_error(const VectorXd& analytic, const VectorXd& reference) {
-  EXPECT_EQ(analytic.size(), reference.size());
-  const double scale = std::max(reference.cwiseAbs().maxCoeff(), 1e-12);
-  double worst = 0.0;
-  for (Eigen::Index i = 0; i < reference.size(); ++i)
-    worst = std::max(worst, std::abs(analytic[i] - reference[i]) /
-                                std::max(std::abs(reference[i]), 1e-3 * scale));
-  return worst;
-}
 
 // Whether `actual` is one of the float roundings of tau * online + (1 - tau) * target that a
 // compiler may produce (separately rounded products, or either product fused into the sum).

@@ -17,9 +17,16 @@
 
 #include "rl/random.h"
 #include "rl/tensor.h"
+#include "tests/rl/gradient_check.h"
 
 namespace nsr::rl {
 namespace {
+
+using test_support::activate;
+using test_support::finite_differences;
+using test_support::flat;
+using test_support::random_matrix;
+using test_support::relative_error;
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -27,28 +34,6 @@ using Eigen::VectorXd;
 // ---------------------------------------------------------------------------------------------
 // Helpers: random data, an independent double-precision layer, finite differences
 // ---------------------------------------------------------------------------------------------
-
-// A matrix of uniform draws in [low, high).
-Matrix random_matrix(Eigen::Index rows, Eigen::Index cols, Random& random, double low = -1.0,
-                     double high = 1.0) {
-  Matrix m(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j)
-    for (Eigen::Index i = 0; i < rows; ++i) m(i, j) = float(random.uniform(low, high));
-  return m;
-}
-
-// act(Z) in double, written independently of the layer under test.
-MatrixXd activate(Activation activation, const MatrixXd& z) {
-  switch (activation) {
-    case Activation::kIdentity:
-      return z;
-    case Activation::kRelu:
-      return z.cwiseMax(0.0);
-    case Activation::kTanh:
-      return z.array().tanh().matrix();
-  }
-  return z;
-}
 
 // act(W X + b) in double for a layer whose parameters `p` are W (out x in, column-major) then b.
 MatrixXd double_forward(int in, int out, Activation activation, const VectorXd& p,
@@ -58,42 +43,6 @@ MatrixXd double_forward(int in, int out, Activation activation, const VectorXd& 
   MatrixXd z = w * x;
   z.colwise() += b;
   return activate(activation, z);
-}
-
-// Central differences of `loss` at `x`, step 1e-6 relative (at least 1e-6), all in double.
-VectorXd finite_differences(const std::function<double(const VectorXd&)>& loss, VectorXd x) {
-  VectorXd gradient(x.size());
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    const double x0 = x[i];
-    const double h = 1e-6 * std::max(1.0, std::abs(x0));
-    x[i] = x0 + h;
-    const double plus = loss(x);
-    const double up = x[i];
-    x[i] = x0 - h;
-    const double minus = loss(x);
-    const double down = x[i];
-    x[i] = x0;
-    gradient[i] = (plus - minus) / (up - down);
-  }
-  return gradient;
-}
-
-// The largest element-wise relative error of a float gradient against a double reference; each
-// element's error is relative to max(|reference|, 1e-3 * max |reference|), so that elements near
-// zero (whose float value is pure round-off of larger terms) are judged on the gradient's scale.
-double relative_error(const VectorXd& analytic, const VectorXd& reference) {
-  EXPECT_EQ(analytic.size(), reference.size());
-  const double scale = std::max(reference.cwiseAbs().maxCoeff(), 1e-12);
-  double worst = 0.0;
-  for (Eigen::Index i = 0; i < reference.size(); ++i)
-    worst = std::max(worst, std::abs(analytic[i] - reference[i]) /
-                                std::max(std::abs(reference[i]), 1e-3 * scale));
-  return worst;
-}
-
-// A flattened copy of a float matrix, in double.
-VectorXd flat(const Matrix& m) {
-  return Eigen::Map<const Vector>(m.data(), m.size()).cast<double>();
 }
 
 constexpr Activation kActivations[] = {Activation::kIdentity, Activation::kRelu, Activation::kTanh};

@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "rl/point_goal_env.h"
-
 #include "tests/rl/allocation_counter.h"
 
 namespace nsr::rl {

@@ -21,9 +21,13 @@
 #include "rl/mlp_workspace.h"
 #include "rl/random.h"
 #include "rl/tensor.h"
+#include "tests/rl/gradient_check.h"
 
 namespace nsr::rl {
 namespace {
+
+using test_support::random_matrix;
+using test_support::relative_error;
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
@@ -31,15 +35,6 @@ using Eigen::VectorXd;
 // ---------------------------------------------------------------------------------------------
 // Helpers
 // ---------------------------------------------------------------------------------------------
-
-// A matrix of uniform draws in [low, high).
-Matrix random_matrix(Eigen::Index rows, Eigen::Index cols, Random& random, double low = -1.0,
-                     double high = 1.0) {
-  Matrix m(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j)
-    for (Eigen::Index i = 0; i < rows; ++i) m(i, j) = float(random.uniform(low, high));
-  return m;
-}
 
 // A relu MLP with an identity output in double: input -> sizes..., each layer W (out x in,
 // column-major) then b in `p`.
@@ -67,18 +62,6 @@ VectorXd double_novelty(int input, int hidden, const VectorXd& target, const Vec
   const MatrixXd t = double_forward(input, {hidden, hidden}, target, x);
   const MatrixXd p = double_forward(input, {hidden, hidden, hidden}, predictor, x);
   return (t - p).colwise().squaredNorm().transpose();
-}
-
-// The largest element-wise relative error of a gradient against a double reference, each
-// element relative to max(|reference|, 1e-3 * max |reference|).
-double relative_error(const VectorXd& analytic, const VectorXd& reference) {
-  EXPECT_EQ(analytic.size(), reference.size());
-  const double scale = std::max(reference.cwiseAbs().maxCoeff(), 1e-12);
-  double worst = 0.0;
-  for (Eigen::Index i = 0; i < reference.size(); ++i)
-    worst = std::max(worst, std::abs(analytic[i] - reference[i]) /
-                                std::max(std::abs(reference[i]), 1e-3 * scale));
-  return worst;
 }
 
 // Central difference of `loss` in parameter i of `p`, step 1e-6 relative, in double.
