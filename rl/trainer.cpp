@@ -162,13 +162,15 @@ double Trainer::evaluate() {
 
 void Trainer::act(const GoalObservation& observation, Eigen::Ref<Eigen::VectorXd> action) {
   const int observation_size = observation_normalizer_.size();
-  Matrix raw_observation = observation.observation.cast<float>();
-  Matrix raw_goal = observation.desired_goal.cast<float>();
-  Matrix state(act_states_.rows(), 1), out(act_actions_.rows(), 1);
-  observation_normalizer_.normalize(raw_observation, state.topRows(observation_size));
-  goal_normalizer_.normalize(raw_goal, state.bottomRows(goal_normalizer_.size()));
-  learner_->act(state, out);
-  action = out.col(0).cast<double>();
+  // Column 0 of the rollout buffers (act is not called during a rollout).
+  act_raw_observations_.col(0) = observation.observation.cast<float>();
+  act_raw_goals_.col(0) = observation.desired_goal.cast<float>();
+  observation_normalizer_.normalize(act_raw_observations_.leftCols(1),
+                                    act_states_.topRows(observation_size).leftCols(1));
+  goal_normalizer_.normalize(act_raw_goals_.leftCols(1),
+                             act_states_.bottomRows(goal_normalizer_.size()).leftCols(1));
+  learner_->act(act_states_.leftCols(1), act_actions_.leftCols(1));
+  action = act_actions_.col(0).cast<double>();
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -89,6 +89,20 @@ int parse_integer(std::string_view flag, std::string_view text, int min_value, i
 // Files
 // ---------------------------------------------------------------------------------------------
 
+std::pair<int, int> parse_image_size(std::string_view flag, std::string_view text, int min_size,
+                                     int max_size, bool even) {
+  const std::size_t x = text.find_first_of("xX");
+  if (x == std::string_view::npos)
+    throw UsageError(std::string(flag) + ": expected WxH (e.g. 640x480), got '" +
+                     std::string(text) + "'");
+  const int width = parse_integer(flag, text.substr(0, x), min_size, max_size);
+  const int height = parse_integer(flag, text.substr(x + 1), min_size, max_size);
+  if (even && (width % 2 != 0 || height % 2 != 0))
+    throw UsageError(std::string(flag) + ": width and height must be even, got '" +
+                     std::string(text) + "'");
+  return {width, height};
+}
+
 std::string resolve_urdf_path(const std::string& flag_value) {
   const std::string path =
       flag_value.empty() ? sim::FetchRobotOptions::default_fetch_urdf_path() : flag_value;

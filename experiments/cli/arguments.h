@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace nsr::cli {
@@ -39,6 +40,11 @@ std::vector<double> parse_number_list(std::string_view flag, std::string_view te
 
 // Parses an integer in [min_value, max_value]; throws UsageError naming `flag`.
 int parse_integer(std::string_view flag, std::string_view text, int min_value, int max_value);
+
+// Width and height of "WxH" (e.g. 640x480), each in [min_size, max_size] and, with
+// `even`, even (H.264 yuv420p needs even sizes); throws UsageError naming `flag`.
+std::pair<int, int> parse_image_size(std::string_view flag, std::string_view text, int min_size,
+                                     int max_size, bool even = false);
 
 // The URDF a command loads: `flag_value`, or the project's robots/fetch.urdf when empty.
 // Throws std::runtime_error naming the file when it is not a readable regular file.

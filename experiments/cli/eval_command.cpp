@@ -8,9 +8,7 @@
 
 #include "experiments/cli/arguments.h"
 #include "experiments/experiment_config.h"
-#include "experiments/run_folder.h"
-#include "rl/checkpoint.h"
-#include "rl/trainer.h"
+#include "experiments/trained_policy.h"
 #include "sim/fetch_env.h"
 
 namespace nsr::cli {
@@ -28,19 +26,9 @@ CLI::App* add_eval_command(CLI::App& app, EvalArguments& args) {
 int run_eval_command(const EvalArguments& args, std::ostream& out) {
   const int episodes = parse_integer("--episodes", args.episodes, 1, 1000000);
   const long long seed = parse_integer("--seed", args.seed, 0, std::numeric_limits<int>::max());
-  std::filesystem::path checkpoint = args.checkpoint;
-  if (std::filesystem::is_directory(checkpoint))
-    checkpoint = experiments::RunFolder(checkpoint).checkpoint_file();
-  if (!std::filesystem::exists(checkpoint))
-    throw std::runtime_error(checkpoint.string() + ": no such checkpoint");
-  const experiments::RunFolder folder(checkpoint.parent_path());
-  experiments::ExperimentConfig config = folder.load_config();
-  config.threads = 1;
-
-  // The run's trainer (its workers' envs are built, then the checkpoint restores its state).
-  rl::Trainer trainer(experiments::to_trainer_settings(config),
-                      [&](int) { return sim::make_fetch_env(config.task); });
-  rl::read_checkpoint(checkpoint.string(), trainer);
+  const experiments::TrainedPolicy policy = experiments::load_trained_policy(args.checkpoint);
+  const experiments::ExperimentConfig& config = policy.config;
+  rl::Trainer& trainer = *policy.trainer;
 
   std::unique_ptr<sim::FetchEnv> env = sim::make_fetch_env(config.task);
   Eigen::VectorXd action(env->spec().action_size);

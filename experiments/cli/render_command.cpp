@@ -11,9 +11,8 @@
 #include "experiments/cli/arguments.h"
 #include "experiments/episode_video.h"
 #include "experiments/experiment_config.h"
-#include "experiments/run_folder.h"
+#include "experiments/trained_policy.h"
 #include "render/camera.h"
-#include "rl/checkpoint.h"
 #include "rl/trainer.h"
 #include "sim/fetch_env.h"
 #include "sim/scripted_policy.h"
@@ -24,18 +23,6 @@ namespace {
 
 // Largest accepted video width or height (pixels).
 constexpr int kMaxVideoSize = 4096;
-
-// Width and height of "WxH", both even; throws UsageError.
-std::pair<int, int> parse_video_size(const std::string& text) {
-  const std::size_t x = text.find_first_of("xX");
-  if (x == std::string::npos)
-    throw UsageError("--size: expected WxH (e.g. 640x480), got '" + text + "'");
-  const int width = parse_integer("--size", text.substr(0, x), 2, kMaxVideoSize);
-  const int height = parse_integer("--size", text.substr(x + 1), 2, kMaxVideoSize);
-  if (width % 2 != 0 || height % 2 != 0)
-    throw UsageError("--size: width and height must be even for H.264 yuv420p, got '" + text + "'");
-  return {width, height};
-}
 
 }  // namespace
 
@@ -57,7 +44,8 @@ int run_render_command(const RenderArguments& args, std::ostream& out) {
   const int episodes = parse_integer("--episodes", args.episodes, 1, 10000);
   const int seed = parse_integer("--seed", args.seed, 0, INT_MAX);
   experiments::VideoSettings settings;
-  std::tie(settings.width, settings.height) = parse_video_size(args.size);
+  std::tie(settings.width, settings.height) =
+      parse_image_size("--size", args.size, 2, kMaxVideoSize, /*even=*/true);
   try {
     render::Camera::named(args.camera);
   } catch (const std::invalid_argument& e) {
@@ -77,18 +65,9 @@ int run_render_command(const RenderArguments& args, std::ostream& out) {
   std::optional<double> reset_rejection;
   experiments::VideoPolicy policy;
   if (args.checkpoint) {
-    // A trained policy: the run's config builds its trainer, the checkpoint restores it.
-    std::filesystem::path checkpoint = *args.checkpoint;
-    if (std::filesystem::is_directory(checkpoint))
-      checkpoint = experiments::RunFolder(checkpoint).checkpoint_file();
-    if (!std::filesystem::exists(checkpoint))
-      throw std::runtime_error(checkpoint.string() + ": no such checkpoint");
-    experiments::ExperimentConfig config =
-        experiments::RunFolder(checkpoint.parent_path()).load_config();
-    config.threads = 1;
-    trainer = std::make_unique<rl::Trainer>(experiments::to_trainer_settings(config),
-                                            [&](int) { return sim::make_fetch_env(config.task); });
-    rl::read_checkpoint(checkpoint.string(), *trainer);
+    experiments::TrainedPolicy trained = experiments::load_trained_policy(*args.checkpoint);
+    trainer = std::move(trained.trainer);
+    const experiments::ExperimentConfig& config = trained.config;
     env = sim::make_fetch_env(config.task);
     reset_rejection = config.reset_rejection;
     policy = [&](const rl::GoalObservation& observation, Eigen::Ref<Eigen::VectorXd> action) {

@@ -18,9 +18,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "experiments/atomic_output_file.h"
 #include "experiments/cli/action_file.h"
 #include "experiments/cli/arguments.h"
-#include "experiments/atomic_output_file.h"
 #include "rl/goal_env.h"
 #include "sim/fetch_env.h"
 #include "sim/fetch_task.h"

@@ -42,16 +42,6 @@ render::Camera camera_of(const std::string& name) {
   }
 }
 
-// Width and height of "WxH"; throws UsageError.
-std::pair<int, int> parse_size(const std::string& text) {
-  const std::size_t x = text.find_first_of("xX");
-  if (x == std::string::npos)
-    throw UsageError("--size: expected WxH (e.g. 640x480), got '" + text + "'");
-  const int width = parse_integer("--size", text.substr(0, x), 1, kMaxSnapshotSize);
-  const int height = parse_integer("--size", text.substr(x + 1), 1, kMaxSnapshotSize);
-  return {width, height};
-}
-
 }  // namespace
 
 CLI::App* add_snapshot_command(CLI::App& app, SnapshotArguments& args) {
@@ -78,7 +68,7 @@ int run_snapshot_command(const SnapshotArguments& args, std::ostream& out) {
   check_env(args.env);
   const int seed = parse_integer("--seed", args.seed, 0, INT_MAX);
   const render::Camera camera = camera_of(args.camera);
-  const auto [width, height] = parse_size(args.size);
+  const auto [width, height] = parse_image_size("--size", args.size, 1, kMaxSnapshotSize);
   if (args.out.empty()) throw UsageError("--out: empty file name");
 
   const std::unique_ptr<sim::FetchEnv> env = sim::make_fetch_env(args.env);

@@ -107,6 +107,13 @@ TEST_F(TrainCommandTest, ARunWritesItsFolder) {
   ASSERT_EQ(evaluation.exit_code, 0) << evaluation.err;
   EXPECT_EQ(evaluation.out.rfind("success_rate: ", 0), 0u) << evaluation.out;
 
+  // nsr render of the run folder: its policy's episode as a video.
+  const fs::path video = folder_ / "policy.mp4";
+  const auto rendered =
+      run({"render", run_folder().string(), "--size", "160x120", "--out", video.string()});
+  ASSERT_EQ(rendered.exit_code, 0) << rendered.err;
+  EXPECT_EQ(render::probe_video(video.string()).frame_count, 51);
+
   // A finished run can be extended: more epochs continue from its checkpoint.
   const auto extended = run({"train", "--resume", run_folder().string(), "epochs=3"});
   ASSERT_EQ(extended.exit_code, 0) << extended.err;

@@ -43,6 +43,13 @@ TEST_P(TrainingAllocation, UpdatesAndCyclesAllocateNothing) {
   const CycleReport report = trainer.run_cycle();  // the epoch's last cycle: with evaluation
   EXPECT_EQ(test_support::heap_allocations() - before, 0) << "run_cycle";
   EXPECT_TRUE(report.evaluated);
+  // The deterministic policy (evaluation videos, nsr eval) allocates nothing either.
+  PointGoalEnv env;
+  const GoalObservation& observation = env.reset(std::uint64_t{3});
+  Eigen::VectorXd action = Eigen::VectorXd::Zero(4);
+  before = test_support::heap_allocations();
+  trainer.act(observation, action);
+  EXPECT_EQ(test_support::heap_allocations() - before, 0) << "act";
   // The counter does see allocations.
   before = test_support::heap_allocations();
   auto vector = std::make_unique<Vector>(Vector::Zero(100));
