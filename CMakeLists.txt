@@ -41,6 +41,8 @@ set(NSR_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}" CACHE PATH "Folder holding robots
 find_package(PkgConfig REQUIRED)
 # Bullet in double precision: the -float64 libraries of libbullet-dev.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+# libccd (double precision): MuJoCo's MPR collision of the Slide puck with the table.
+pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)

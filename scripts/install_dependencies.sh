@@ -16,6 +16,7 @@ packages=(
   liburdfdom-dev    # URDF parsing
   libtinyxml-dev    # the XML parser under urdfdom (error positions)
   libassimp-dev     # mesh loading
+  libccd-dev        # MPR convex collision, as MuJoCo collides the Slide puck (sim/single_point_contact)
   libosmesa6-dev    # off-screen OpenGL on the CPU (render/)
   libpng-dev        # PNG output (render/)
   libavcodec-dev    # H.264 encoding and decoding of episode videos (render/video_encoder)

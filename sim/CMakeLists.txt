@@ -4,6 +4,7 @@ add_library(nsr_sim
   fetch_env.cpp
   fetch_robot.cpp
   fetch_task.cpp
+  free_body_damping.cpp
   joint_damping_forces.cpp
   joint_spring_damper_constraint.cpp
   mesh_library.cpp
@@ -13,6 +14,7 @@ add_library(nsr_sim
   reach_policy.cpp
   robot_model.cpp
   scripted_policy.cpp
+  single_point_contact.cpp
   soft_constraint.cpp
   soft_weld_constraint.cpp
   urdf_loader.cpp
@@ -24,7 +26,7 @@ target_compile_definitions(nsr_sim PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
 find_library(TINYXML_LIBRARY tinyxml REQUIRED)
 target_link_libraries(nsr_sim
   PUBLIC PkgConfig::BULLET Eigen3::Eigen nsr_goal_env
-  PRIVATE ${urdfdom_LIBRARIES} assimp::assimp ${TINYXML_LIBRARY})
+  PRIVATE ${urdfdom_LIBRARIES} assimp::assimp ${TINYXML_LIBRARY} PkgConfig::CCD)
 target_include_directories(nsr_sim PRIVATE ${urdfdom_INCLUDE_DIRS})
 # VectorEnv's worker threads.
 target_link_libraries(nsr_sim PUBLIC Threads::Threads)

@@ -1,5 +1,6 @@
 #include "sim/fetch_env.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -16,6 +17,7 @@ constexpr double kObjectMass_kg = 2.0;
 constexpr double kCubeHalfSize_m = 0.025;
 constexpr double kPuckRadius_m = 0.025;
 constexpr double kPuckHalfHeight_m = 0.02;
+constexpr double kObjectJointDamping = 0.01;  // the free joint's (N s/m, N m s/rad)
 constexpr double kMinObjectGripDistance_m = 0.1;
 constexpr double kMaxGoalHeightAboveTable_m = 0.45;
 constexpr double kTableContactStiffness_N_m = 2e6;
@@ -110,7 +112,9 @@ FetchEnv::FetchEnv(const FetchTaskConfig& config, const std::string& urdf_path) 
 }
 
 FetchEnv::~FetchEnv() {
-  robot_.reset();  // before the world it lives in
+  puck_table_contact_.reset();  // before the world they live in
+  object_damping_.reset();
+  robot_.reset();
   world_.reset();
 }
 
@@ -127,7 +131,8 @@ void FetchEnv::build_scene(const std::string& urdf_path) {
   // while a 2 kg object on it sinks 0.01 mm (docs/physics.md).
   table_surface.contact_stiffness = kTableContactStiffness_N_m;
   table_surface.contact_damping = kTableContactDamping_N_s_m;
-  world_->add_static_box(table.centre, table.half_extents, table_surface);
+  const BodyHandle table_body =
+      world_->add_static_box(table.centre, table.half_extents, table_surface);
 
   if (config_.has_object) {
     SurfaceProperties object_surface;
@@ -138,6 +143,22 @@ void FetchEnv::build_scene(const std::string& urdf_path) {
                                               kObjectMass_kg, object_surface)
                   : world_->add_free_box(X_WO, Eigen::Vector3d::Constant(kCubeHalfSize_m),
                                          kObjectMass_kg, object_surface);
+    object_damping_ = std::make_unique<FreeBodyDamping>(*world_, world_->rigid_body(object_),
+                                                        kObjectJointDamping);
+    // MuJoCo collides the puck with the table as two convex shapes, one contact point: the puck
+    // rests on one point of its rim, rocking, 6 mm sunk (sim/single_point_contact.h).
+    if (config_.kind == FetchTaskKind::kSlide) {
+      SinglePointContactGeometry geometry;
+      geometry.cylinder_radius_m = kPuckRadius_m;
+      geometry.cylinder_half_height_m = kPuckHalfHeight_m;
+      geometry.box_half_extents_m = table.half_extents;
+      SinglePointContactParameters parameters;
+      parameters.friction = std::max(table.friction, object_surface.sliding_friction);
+      parameters.cylinder_damping = kObjectJointDamping;
+      puck_table_contact_ = std::make_unique<SinglePointContact>(
+          *world_, world_->rigid_body(object_), world_->rigid_body(table_body), geometry,
+          parameters);
+    }
   }
 
   FetchRobotOptions options;

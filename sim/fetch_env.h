@@ -12,9 +12,11 @@
 #include "rl/goal_env.h"
 #include "sim/fetch_robot.h"
 #include "sim/fetch_task.h"
+#include "sim/free_body_damping.h"
 #include "sim/physics_world.h"
 #include "sim/robot_model.h"
 #include "sim/scene_snapshot.h"
+#include "sim/single_point_contact.h"
 
 namespace nsr::sim {
 
@@ -98,6 +100,10 @@ class FetchEnv : public rl::GoalEnv {
   std::unique_ptr<PhysicsWorld> world_;
   std::unique_ptr<FetchRobot> robot_;
   BodyHandle object_;
+  // The object's free-joint damping (MuJoCo's damping 0.01).
+  std::unique_ptr<FreeBodyDamping> object_damping_;
+  // Slide: MuJoCo's single-point contact of the puck on the table (in place of Bullet's).
+  std::unique_ptr<SinglePointContact> puck_table_contact_;
   std::mt19937_64 rng_;
   // The robot's joint state before setup (as loaded, at rest), where the gripper_xy override's
   // pull starts.

@@ -114,6 +114,8 @@ class PhysicsWorld {
   // Adds / removes a multibody constraint (owned by the caller) to / from the Bullet world.
   void add_multibody_constraint(btMultiBodyConstraint* constraint);
   void remove_multibody_constraint(btMultiBodyConstraint* constraint);
+  // The Bullet body of a primitive body.
+  btRigidBody& rigid_body(BodyHandle body);
 
   // Something told before every substep (controllers that compute per-substep state).
   class SubstepListener {
@@ -128,8 +130,10 @@ class PhysicsWorld {
   void remove_substep_listener(SubstepListener* listener);
 
  private:
+  // A body with its principal inertia about its centre of mass (zero mass: static).
   BodyHandle add_rigid_body(std::unique_ptr<btCollisionShape> shape, const Eigen::Isometry3d& X_WB,
-                            double mass_kg, const SurfaceProperties& surface);
+                            double mass_kg, const Eigen::Vector3d& principal_inertia,
+                            const SurfaceProperties& surface);
 
   WorldSettings settings_;
   std::unique_ptr<BulletWorldParts> parts_;

@@ -23,3 +23,6 @@ nsr_add_sim_test(vector_env_test vector_env_test.cpp)
 # The Fetch tasks as goal environments, and replays of MuJoCo's reference traces.
 nsr_add_sim_test(fetch_env_test fetch_env_test.cpp)
 nsr_add_sim_test(mujoco_trace_test mujoco_trace_test.cpp)
+# MuJoCo's single-point puck-table contact and the objects' free-joint damping.
+nsr_add_sim_test(single_point_contact_test single_point_contact_test.cpp)
+nsr_add_sim_test(free_body_damping_test free_body_damping_test.cpp)

@@ -842,19 +842,27 @@ TEST(FetchEnvSetup, SettledCubeHeight) {
   }
 }
 
-// The puck settles on its geometry (centre 0.42 = table + half-height), upright. Issue 3 asks
-// for MuJoCo's 0.414 +- 0.002: MuJoCo's cylinder sits about 6 mm sunk into the table (one soft
-// convex contact), which this Bullet scene does not reproduce (docs/physics.md); this test
-// guards what the scene does, and that line of the issue is reported as not met.
-TEST(FetchEnvSetup, SettledPuckRestsOnItsGeometry) {
+// The puck settles 6 mm sunk into the table as MuJoCo's (0.414019): MuJoCo's single-point
+// cylinder-box contact (sim/single_point_contact) carries it only that deep. It stays nearly
+// upright, and a zero-action episode keeps it at that height.
+TEST(FetchEnvSetup, SettledPuckHeight) {
   std::unique_ptr<FetchEnv> env = make_fetch_env("FetchSlide");
   const double h = env->height_offset();
   std::cout << std::fixed << std::setprecision(6) << "FetchSlide height_offset " << h << " (MuJoCo "
             << kHeightOffsetPuck << ", " << (h - kHeightOffsetPuck) * 1000 << " mm)\n"
             << std::defaultfloat << std::setprecision(6);
-  EXPECT_NEAR(h, kTableTop + 0.02, 0.001);
+  EXPECT_NEAR(h, kHeightOffsetPuck, 0.002);
+  EXPECT_LT(h, kTableTop + 0.02 - 0.004);  // sunk, not resting on its geometry (0.42)
   const Eigen::Vector3d z_axis = env->X_WObject().linear().col(2);
   EXPECT_GT(z_axis.z(), std::cos(0.01));  // upright within 10 mrad
+  env->reset(std::uint64_t{3});
+  const Eigen::Vector3d p_start = env->X_WObject().translation();
+  for (int t = 0; t < 50; ++t) {
+    env->step(Eigen::Vector4d::Zero());
+    EXPECT_NEAR(env->X_WObject().translation().z(), kHeightOffsetPuck, 0.002) << "step " << t;
+  }
+  // It rocks on its rim and creeps, as MuJoCo's does (2 mm in 2 s there), but stays put.
+  EXPECT_LT((env->X_WObject().translation() - p_start).head<2>().norm(), 0.015);
 }
 
 TEST(FetchEnvSetup, InitialGripperPositions) {

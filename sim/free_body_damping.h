@@ -1,0 +1,36 @@
+#pragma once
+// MuJoCo's damping of a free joint (the object's "damping 0.01"), integrated implicitly as
+// MuJoCo's Euler integrator does.
+//
+// The damping is small for translation (b/m = 0.005 /s for the 2 kg object) but not for rotation:
+// b/I is 12 /s for the cube and 17 /s for the puck, so a spinning or rocking object loses 2-3 %
+// of its angular velocity per substep. MuJoCo integrates it implicitly: per dof,
+// v <- v * M / (M + dt b).
+
+#include "sim/physics_world.h"
+
+class btRigidBody;
+
+namespace nsr::sim {
+
+// Damps one free rigid body before every substep, with the same coefficient on its six dofs (N s/m
+// for translation, N m s/rad for rotation about its principal axes).
+class FreeBodyDamping : public PhysicsWorld::SubstepListener {
+ public:
+  // `body` must belong to `world`; both must outlive this listener, which registers itself.
+  FreeBodyDamping(PhysicsWorld& world, btRigidBody& body, double damping);
+  ~FreeBodyDamping() override;
+  FreeBodyDamping(const FreeBodyDamping&) = delete;
+  FreeBodyDamping& operator=(const FreeBodyDamping&) = delete;
+
+  // Scales the body's velocities by M / (M + dt b) per dof (linear in world, angular about the
+  // body's principal axes).
+  void before_substep(double dt_s) override;
+
+ private:
+  PhysicsWorld& world_;
+  btRigidBody& body_;
+  double damping_;
+};
+
+}  // namespace nsr::sim
