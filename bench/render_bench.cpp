@@ -1,8 +1,9 @@
 // Speed of headless rendering (render/): frames per second of the full FetchPickAndPlace scene
-// at 640x480 through OSMesa (llvmpipe on the CPU) with this renderer's 4x MSAA, shadows and the
-// read-back into an RGB8 image; and the seconds to encode one 50-step episode (51 frames) to
-// H.264 MP4. MuJoCo's own renderer draws this scene through OSMesa at 59.5 fps with 4x MSAA and
-// 125.7 fps without (reference-numbers.md section 10.2).
+// at 640x480 through OSMesa (llvmpipe on the CPU) with this renderer's shadows, read-back and
+// anti-aliasing (render/antialiasing, on the CPU) into an RGB8 image; and the seconds to encode
+// one 50-step episode (51 frames) to H.264 MP4. MuJoCo's own renderer draws this scene through
+// OSMesa at 59.5 fps with 4x MSAA and 125.7 fps without (reference-numbers.md section 10.2):
+// x_mujoco_aa compares with the first, x_mujoco_no_aa with the second.
 //
 //   ./build/bench/render_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 
@@ -13,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "render/antialiasing.h"
 #include "render/camera.h"
 #include "render/scene_renderer.h"
 #include "render/video_encoder.h"
@@ -37,8 +39,10 @@ void BM_RenderFrame(benchmark::State& state) {
     ++frames;
   }
   state.counters["fps"] = benchmark::Counter(double(frames), benchmark::Counter::kIsRate);
-  state.counters["x_mujoco_msaa"] =
+  state.counters["x_mujoco_aa"] =
       benchmark::Counter(double(frames) / 59.5, benchmark::Counter::kIsRate);
+  state.counters["x_mujoco_no_aa"] =
+      benchmark::Counter(double(frames) / 125.7, benchmark::Counter::kIsRate);
 }
 
 // Encoding one episode's 51 frames (already rendered) to an MP4: the time per iteration is the
@@ -66,6 +70,27 @@ void BM_EncodeEpisode(benchmark::State& state) {
   std::filesystem::remove(path);
 }
 
+// The anti-aliasing pass alone (render/antialiasing, part of every BM_RenderFrame frame) on a
+// rendered 640x480 frame, laid out as GL reads it back.
+void BM_AntialiasFrame(benchmark::State& state) {
+  std::unique_ptr<sim::FetchEnv> env = sim::make_fetch_env("FetchPickAndPlace");
+  env->reset(std::uint64_t{1});
+  render::SceneRenderer renderer;
+  const render::Image frame =
+      renderer.render(env->scene_snapshot(), render::Camera::named("default"), 640, 480);
+  std::vector<std::uint8_t> rgba(std::size_t{640} * 480 * 4, 255);
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x)
+      for (int c = 0; c < 3; ++c)
+        rgba[(std::size_t(479 - y) * 640 + x) * 4 + c] = frame.pixel(x, y)[c];
+  render::Antialiasing antialiasing;
+  render::Image out;
+  for (auto _ : state) {
+    antialiasing.apply(rgba.data(), 640, 480, out);
+    benchmark::DoNotOptimize(out.rgb.data());
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_RenderFrame)
@@ -75,6 +100,7 @@ BENCHMARK(BM_RenderFrame)
     ->ArgNames({"width", "height"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AntialiasFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EncodeEpisode)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

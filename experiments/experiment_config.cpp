@@ -20,6 +20,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "experiments/video_cameras.h"
 #include "rl/episode_buffer.h"
 #include "rl/sample_weighting.h"
 #include "sim/fetch_task.h"
@@ -459,9 +460,16 @@ const std::vector<KeySpec>& key_specs() {
     // ---------------------------------------------------------------- videos
     keys.push_back(integer_key("video_every_epochs", &C::video_every_epochs, 0));
     keys.push_back(integer_key("video_episodes", &C::video_episodes, 1));
-    keys.push_back(choice_key("video_camera", &C::video_camera, "camera", [] {
-      return std::vector<std::string>{"default", "front", "side", "top"};
-    }));
+    keys.push_back(
+        string_key("video_camera", &C::video_camera, [](const std::string& value) -> CheckResult {
+          try {
+            parse_camera_list(value);
+          } catch (const std::invalid_argument& e) {
+            return std::string(e.what());
+          }
+          return std::nullopt;
+        }));
+    keys.push_back(boolean_key("video_caption", &C::video_caption));
     keys.push_back(boolean_key("video_required", &C::video_required));
     return keys;
   }();

@@ -72,7 +72,10 @@ struct ExperimentConfig {
   int video_every_epochs = 0;  // `video_every_epochs`: an evaluation video after every
                                // this many epochs (0: none), videos/rl-video-episode-<i>.mp4
   int video_episodes = 1;      // `video_episodes`: episodes per video
-  std::string video_camera = "default";  // `video_camera`: default|front|side|top
+  std::string video_camera = "default";  // `video_camera`: default|front|side|top, or a
+                                         // comma-separated list of them (one video each)
+  bool video_caption = false;            // `video_caption`: task, episode, step and success
+                                         // drawn on every frame
   bool video_required = true;            // `video_required`: a rendering or encoding failure stops
                                          // training (false: a warning, and training goes on)
 

@@ -9,6 +9,7 @@
 #include "experiments/episode_video.h"
 #include "experiments/progress_log.h"
 #include "experiments/tensorboard_writer.h"
+#include "experiments/video_cameras.h"
 #include "rl/checkpoint.h"
 #include "sim/fetch_env.h"
 
@@ -76,14 +77,16 @@ void TrainingRun::checkpoint() {
 }
 
 void TrainingRun::record_video(const rl::CycleReport& report) {
-  // Gymnasium's RecordVideo names: the index is the training episodes so far.
+  // Gymnasium's RecordVideo names: the index is the training episodes so far; the first camera's
+  // video has the plain name, each other camera's "-<camera>" before ".mp4".
   const std::filesystem::path path =
       folder_.path() / "videos" / ("rl-video-episode-" + std::to_string(report.episodes) + ".mp4");
   try {
+    VideoSettings settings;
+    settings.cameras = parse_camera_list(config_.video_camera);
+    settings.caption = config_.video_caption;
     std::filesystem::create_directories(path.parent_path());
     if (!video_env_) video_env_ = sim::make_fetch_env(config_.task);
-    VideoSettings settings;
-    settings.camera = config_.video_camera;
     const double success = record_episode_video(
         *video_env_,
         [this](const rl::GoalObservation& observation, Eigen::Ref<Eigen::VectorXd> action) {
@@ -91,10 +94,13 @@ void TrainingRun::record_video(const rl::CycleReport& report) {
         },
         config_.video_episodes, rl::derived_seed(config_.seed, 0x766964656full, report.epoch),
         config_.reset_rejection, settings, path.string());
-    char line[256];
-    std::snprintf(line, sizeof line, "video %s: %d episodes, success %.2f", path.string().c_str(),
-                  config_.video_episodes, success);
-    log(line);
+    std::string files;
+    for (const std::string& file : camera_video_paths(path.string(), settings.cameras))
+      files += (files.empty() ? "" : ", ") + file;
+    char counts[64];
+    std::snprintf(counts, sizeof counts, ": %d episodes, success %.2f", config_.video_episodes,
+                  success);
+    log("video " + files + counts);
   } catch (const std::exception& e) {
     if (config_.video_required)
       throw std::runtime_error(std::string(e.what()) +

@@ -2,6 +2,8 @@
 
 #include "render/scene_renderer.h"
 
+#include "render/antialiasing.h"
+
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -23,13 +25,15 @@ namespace {
 // Settings
 // ---------------------------------------------------------------------------------------------
 
-constexpr int kSamples = 4;                              // MSAA samples (fewer if GL allows fewer)
-// Texels per side of the shadow map. The light's frustum is fitted to the scene's bounds in
-// light space (not a bounding sphere), so 1024 texels give about the texel density 2048 gave
-// over the sphere, at a quarter of the fill and clear cost (the largest fixed cost per frame).
-constexpr int kShadowMapSize = 1024;
-constexpr int kSphereSlices = 32;                        // around z
-constexpr int kSphereStacks = 16;                        // pole to pole
+// Texels per side of the shadow map. The light's frustum is fitted to the shadow casters' bounds
+// in light space (the robot, table and object, not the floor), so 512 texels give about the
+// density 1024 gave over the whole scene, at a quarter of the clear and fill cost (the largest
+// fixed cost per frame on llvmpipe).
+constexpr int kShadowMapSize = 512;
+// Tessellation of the primitives. The sphere is the goal marker, a few pixels to a few dozen
+// across: 400 triangles keep it round (each triangle costs llvmpipe set-up time in both passes).
+constexpr int kSphereSlices = 20;  // around z
+constexpr int kSphereStacks = 10;  // pole to pole
 constexpr int kCylinderSlices = 32;                      // around z
 constexpr float kBackground[3] = {0.62f, 0.66f, 0.72f};  // sRGB clear colour
 
@@ -37,38 +41,38 @@ constexpr float kBackground[3] = {0.62f, 0.66f, 0.72f};  // sRGB clear colour
 // Shaders
 // ---------------------------------------------------------------------------------------------
 
-// Depth-only pass from the light.
+// Depth-only pass from the light (world-space vertices).
 constexpr const char* kShadowVertex = R"(#version 330 core
 layout(location = 0) in vec3 position;
-uniform mat4 light_mvp;
-void main() { gl_Position = light_mvp * vec4(position, 1.0); }
+uniform mat4 light_view_projection;
+void main() { gl_Position = light_view_projection * vec4(position, 1.0); }
 )";
 constexpr const char* kShadowFragment = R"(#version 330 core
 void main() {}
 )";
 
-// The lit pass: colours are sRGB, lighting is linear, output is encoded to sRGB.
+// The lit pass: vertices arrive in world coordinates with their visual's linear colour (the
+// whole frame is one draw); lighting is linear and the sRGB framebuffer encodes the result.
 constexpr const char* kLitVertex = R"(#version 330 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
-uniform mat4 model;
-uniform mat3 normal_matrix;
+layout(location = 2) in vec3 colour;
 uniform mat4 view_projection;
 uniform mat4 light_view_projection;
 out vec3 world_position;
 out vec3 world_normal;
 out vec4 light_position;
+flat out vec3 linear_colour;
 void main() {
-  vec4 w = model * vec4(position, 1.0);
-  world_position = w.xyz;
-  world_normal = normal_matrix * normal;
-  light_position = light_view_projection * w;
-  gl_Position = view_projection * w;
+  world_position = position;
+  world_normal = normal;
+  linear_colour = colour;
+  light_position = light_view_projection * vec4(position, 1.0);
+  gl_Position = view_projection * vec4(position, 1.0);
 }
 )";
-// Per-fragment work dominates the frame on llvmpipe (every sample of 4x MSAA runs through it), so
-// the shader is kept lean: the base colour arrives already linear (converted once per draw on
-// the CPU), the shadow map's texel size is a constant (SHADOW_MAP_SIZE, defined by
+// Per-fragment work dominates the frame on llvmpipe, so the shader is kept lean: the base colour
+// arrives already linear (converted once per visual on the CPU), the shadow map's texel size is a constant (SHADOW_MAP_SIZE, defined by
 // lit_fragment_source()), and the PCF is four bilinear comparison
 // taps on a 2x2 grid one texel apart (each tap blends 2x2 texels, so the kernel still spans
 // the 3x3 texels of the former nine taps, with smoother weights).
@@ -76,15 +80,11 @@ constexpr const char* kLitFragment = R"(
 in vec3 world_position;
 in vec3 world_normal;
 in vec4 light_position;
-uniform vec3 linear_colour;
+flat in vec3 linear_colour;
 uniform vec3 light_direction;
 uniform vec3 eye;
 uniform sampler2DShadow shadow_map;
 out vec4 fragment;
-vec3 to_srgb(vec3 c) {
-  c = clamp(c, 0.0, 1.0);
-  return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
-}
 float lit_fraction(float n_dot_l) {
   vec3 p = light_position.xyz / light_position.w * 0.5 + 0.5;
   if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;
@@ -102,9 +102,11 @@ void main() {
   float n_dot_l = max(dot(n, light_direction), 0.0);
   float lit = n_dot_l > 0.0 ? lit_fraction(n_dot_l) : 0.0;
   vec3 h = normalize(light_direction + v);
-  float specular = n_dot_l > 0.0 ? pow(max(dot(n, h), 0.0), 64.0) : 0.0;
+  float s1 = max(dot(n, h), 0.0), s2 = s1 * s1, s4 = s2 * s2, s8 = s4 * s4, s16 = s8 * s8;
+  float s32 = s16 * s16;
+  float specular = n_dot_l > 0.0 ? s32 * s32 : 0.0;  // (n . h)^64 by squaring
   vec3 c = linear_colour * (0.25 + 0.85 * n_dot_l * lit) + vec3(0.15 * specular * lit);
-  fragment = vec4(to_srgb(c), 1.0);
+  fragment = vec4(c, 1.0);  // linear: the sRGB framebuffer encodes it
 }
 )";
 
@@ -130,10 +132,11 @@ struct MeshData {
   }
 };
 
-// A mesh on the GPU with its bounds in its own frame.
-struct GpuMesh {
-  GLuint vao = 0, vbo = 0, ebo = 0;
-  GLsizei index_count = 0;
+// A mesh's triangles with their bounds in its own frame. Meshes stay on the CPU: each frame
+// gathers every visual's triangles, in world coordinates, into one vertex buffer drawn with one
+// call per pass (llvmpipe spends ~70 us on each draw call, more than on the triangles).
+struct Mesh {
+  MeshData data;
   Eigen::Vector3d min = Eigen::Vector3d::Zero();
   Eigen::Vector3d max = Eigen::Vector3d::Zero();
 };
@@ -232,9 +235,9 @@ MeshData load_mesh_file(const std::string& path) {
   return data;
 }
 
-// Uploads `data`.
-GpuMesh upload(const GlApi& gl, const MeshData& data) {
-  GpuMesh mesh;
+// The mesh of `data`, with its bounds.
+Mesh make_mesh(MeshData data) {
+  Mesh mesh;
   mesh.min = Eigen::Vector3d::Constant(INFINITY);
   mesh.max = Eigen::Vector3d::Constant(-INFINITY);
   for (std::size_t i = 0; i < data.vertices.size(); i += 6) {
@@ -242,24 +245,7 @@ GpuMesh upload(const GlApi& gl, const MeshData& data) {
     mesh.min = mesh.min.cwiseMin(p);
     mesh.max = mesh.max.cwiseMax(p);
   }
-  gl.GenVertexArrays(1, &mesh.vao);
-  gl.BindVertexArray(mesh.vao);
-  gl.GenBuffers(1, &mesh.vbo);
-  gl.BindBuffer(GL_ARRAY_BUFFER, mesh.vbo);
-  gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.vertices.size() * sizeof(float)),
-                data.vertices.data(), GL_STATIC_DRAW);
-  gl.GenBuffers(1, &mesh.ebo);
-  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh.ebo);
-  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER,
-                static_cast<GLsizeiptr>(data.indices.size() * sizeof(unsigned)),
-                data.indices.data(), GL_STATIC_DRAW);
-  gl.EnableVertexAttribArray(0);
-  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-  gl.EnableVertexAttribArray(1);
-  gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                         reinterpret_cast<void*>(3 * sizeof(float)));
-  gl.BindVertexArray(0);
-  mesh.index_count = static_cast<GLsizei>(data.indices.size());
+  mesh.data = std::move(data);
   return mesh;
 }
 
@@ -360,15 +346,21 @@ Eigen::Matrix4d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& targe
 
 struct SceneRenderer::Resources {
   GLuint shadow_program = 0, lit_program = 0;
-  GLint shadow_mvp = -1;
-  GLint model = -1, normal_matrix = -1, view_projection = -1, light_view_projection = -1;
-  GLint linear_colour = -1, light_direction = -1, eye = -1, shadow_map = -1;
-  GpuMesh box, cylinder, sphere;
-  std::unordered_map<std::string, GpuMesh> meshes;  // by path
+  GLint shadow_light_view_projection = -1;
+  GLint view_projection = -1, light_view_projection = -1;
+  GLint light_direction = -1, eye = -1, shadow_map = -1;
+  Mesh box, cylinder, sphere;
+  std::unordered_map<std::string, Mesh> meshes;  // by path
+  // The frame's triangles: every visual's vertices in world (position, normal, linear colour: 9
+  // floats each), and their indices, the lit pass's (all, front to back) then the shadow pass's.
+  GLuint frame_vao = 0, frame_vbo = 0, frame_ebo = 0;
+  std::vector<float> frame_vertices;
+  std::vector<unsigned> frame_indices;
   GLuint shadow_fbo = 0, shadow_texture = 0;
-  GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
-  GLuint resolve_fbo = 0, resolve_colour = 0;
-  int width = 0, height = 0, samples = 0;  // of the current colour framebuffers
+  GLuint frame_fbo = 0, frame_colour = 0, frame_depth = 0;  // the lit frame
+  int width = 0, height = 0;                                // of the current frame framebuffer
+  std::vector<std::uint8_t> readback;                       // its RGBA rows, bottom row first
+  Antialiasing antialiasing;                                // and its post-process
 };
 
 SceneRenderer::SceneRenderer()
@@ -376,25 +368,34 @@ SceneRenderer::SceneRenderer()
   const GlApi& gl = context_->gl();
   Resources& r = *resources_;
   r.shadow_program = link(gl, kShadowVertex, kShadowFragment);
-  r.shadow_mvp = gl.GetUniformLocation(r.shadow_program, "light_mvp");
+  r.shadow_light_view_projection =
+      gl.GetUniformLocation(r.shadow_program, "light_view_projection");
   r.lit_program = link(gl, kLitVertex, lit_fragment_source().c_str());
-  r.model = gl.GetUniformLocation(r.lit_program, "model");
-  r.normal_matrix = gl.GetUniformLocation(r.lit_program, "normal_matrix");
   r.view_projection = gl.GetUniformLocation(r.lit_program, "view_projection");
   r.light_view_projection = gl.GetUniformLocation(r.lit_program, "light_view_projection");
-  r.linear_colour = gl.GetUniformLocation(r.lit_program, "linear_colour");
   r.light_direction = gl.GetUniformLocation(r.lit_program, "light_direction");
   r.eye = gl.GetUniformLocation(r.lit_program, "eye");
   r.shadow_map = gl.GetUniformLocation(r.lit_program, "shadow_map");
-  r.box = upload(gl, unit_box());
-  r.cylinder = upload(gl, unit_cylinder());
-  r.sphere = upload(gl, unit_sphere());
+  r.box = make_mesh(unit_box());
+  r.cylinder = make_mesh(unit_cylinder());
+  r.sphere = make_mesh(unit_sphere());
+  gl.GenVertexArrays(1, &r.frame_vao);
+  gl.BindVertexArray(r.frame_vao);
+  gl.GenBuffers(1, &r.frame_vbo);
+  gl.BindBuffer(GL_ARRAY_BUFFER, r.frame_vbo);
+  gl.GenBuffers(1, &r.frame_ebo);
+  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r.frame_ebo);
+  constexpr GLsizei kStride = 9 * sizeof(float);
+  for (GLuint attribute = 0; attribute < 3; ++attribute) {
+    gl.EnableVertexAttribArray(attribute);
+    gl.VertexAttribPointer(attribute, 3, GL_FLOAT, GL_FALSE, kStride,
+                           reinterpret_cast<void*>(attribute * 3 * sizeof(float)));
+  }
+  gl.BindVertexArray(0);
 
-  GLint max_renderbuffer = 0, max_samples = 0;
+  GLint max_renderbuffer = 0;
   gl.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_renderbuffer);
-  gl.GetIntegerv(GL_MAX_SAMPLES, &max_samples);
   max_size_ = std::min(16384, static_cast<int>(max_renderbuffer));
-  r.samples = std::clamp(static_cast<int>(max_samples), 0, kSamples);
 
   // The shadow map: a depth texture compared in the shader (hardware PCF).
   gl.GenTextures(1, &r.shadow_texture);
@@ -428,59 +429,51 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
   const GlApi& gl = context_->gl();
   Resources& r = *resources_;
 
-  // Colour framebuffers of this size (multisampled, and the resolved one to read back).
+  // The frame's framebuffer (colour and depth) at this size.
   if (width != r.width || height != r.height) {
-    if (r.msaa_fbo) {
-      gl.DeleteFramebuffers(1, &r.msaa_fbo);
-      gl.DeleteRenderbuffers(1, &r.msaa_colour);
-      gl.DeleteRenderbuffers(1, &r.msaa_depth);
-      gl.DeleteFramebuffers(1, &r.resolve_fbo);
-      gl.DeleteRenderbuffers(1, &r.resolve_colour);
+    if (r.frame_fbo) {
+      gl.DeleteFramebuffers(1, &r.frame_fbo);
+      gl.DeleteRenderbuffers(1, &r.frame_colour);
+      gl.DeleteRenderbuffers(1, &r.frame_depth);
     }
-    gl.GenRenderbuffers(1, &r.msaa_colour);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, r.msaa_colour);
-    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, r.samples, GL_RGBA8, width, height);
-    gl.GenRenderbuffers(1, &r.msaa_depth);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, r.msaa_depth);
-    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, r.samples, GL_DEPTH_COMPONENT24, width,
-                                      height);
-    gl.GenFramebuffers(1, &r.msaa_fbo);
-    gl.BindFramebuffer(GL_FRAMEBUFFER, r.msaa_fbo);
+    gl.GenRenderbuffers(1, &r.frame_colour);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, r.frame_colour);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_SRGB8_ALPHA8, width, height);
+    gl.GenRenderbuffers(1, &r.frame_depth);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, r.frame_depth);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_DEPTH_COMPONENT24, width, height);
+    gl.GenFramebuffers(1, &r.frame_fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, r.frame_fbo);
     gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                               r.msaa_colour);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, r.msaa_depth);
-    check_framebuffer(gl, GL_FRAMEBUFFER, "multisampled colour");
-    gl.GenRenderbuffers(1, &r.resolve_colour);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, r.resolve_colour);
-    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_RGBA8, width, height);
-    gl.GenFramebuffers(1, &r.resolve_fbo);
-    gl.BindFramebuffer(GL_FRAMEBUFFER, r.resolve_fbo);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                               r.resolve_colour);
-    check_framebuffer(gl, GL_FRAMEBUFFER, "resolved colour");
+                               r.frame_colour);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, r.frame_depth);
+    check_framebuffer(gl, GL_FRAMEBUFFER, "frame");
     r.width = width;
     r.height = height;
+    r.readback.resize(static_cast<std::size_t>(width) * height * 4);
   }
 
   // The mesh and model matrix (mesh frame to world) of every visual; meshes load once.
   struct Draw {
-    const GpuMesh* mesh;
+    const Mesh* mesh;
     Eigen::Matrix4d model;
     Eigen::Matrix3f normal_matrix;
     Eigen::Vector3f linear_colour;  // the visual's sRGB colour in linear light
+    Eigen::Vector3d min_W, max_W;  // its world bounding box
+    bool casts_shadow = true;      // whether the shadow pass draws it
   };
   std::vector<Draw> draws;
   draws.reserve(snapshot.visuals.size());
   Eigen::Vector3d scene_min = Eigen::Vector3d::Constant(INFINITY);
   Eigen::Vector3d scene_max = Eigen::Vector3d::Constant(-INFINITY);
   for (const sim::SceneVisual& visual : snapshot.visuals) {
-    const GpuMesh* mesh = nullptr;
+    const Mesh* mesh = nullptr;
     Eigen::Vector3d scale = Eigen::Vector3d::Ones();
     switch (visual.kind) {
       case sim::SceneVisual::Kind::kMesh: {
         auto it = r.meshes.find(visual.mesh_path);
         if (it == r.meshes.end())
-          it = r.meshes.emplace(visual.mesh_path, upload(gl, load_mesh_file(visual.mesh_path)))
+          it = r.meshes.emplace(visual.mesh_path, make_mesh(load_mesh_file(visual.mesh_path)))
                    .first;
         mesh = &it->second;
         scale = visual.scale;
@@ -506,20 +499,42 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
                  Eigen::Vector4d(scale.x(), scale.y(), scale.z(), 1.0).asDiagonal().toDenseMatrix();
     draw.normal_matrix = draw.model.topLeftCorner<3, 3>().inverse().transpose().cast<float>();
     draw.linear_colour = to_linear(visual.rgba);
-    draws.push_back(draw);
+    draw.min_W = Eigen::Vector3d::Constant(INFINITY);
+    draw.max_W = Eigen::Vector3d::Constant(-INFINITY);
     for (int corner = 0; corner < 8; ++corner) {
       const Eigen::Vector3d p_M((corner & 1) ? mesh->max.x() : mesh->min.x(),
                                 (corner & 2) ? mesh->max.y() : mesh->min.y(),
                                 (corner & 4) ? mesh->max.z() : mesh->min.z());
       const Eigen::Vector3d p_W = (draw.model * p_M.homogeneous()).head<3>();
-      scene_min = scene_min.cwiseMin(p_W);
-      scene_max = scene_max.cwiseMax(p_W);
+      draw.min_W = draw.min_W.cwiseMin(p_W);
+      draw.max_W = draw.max_W.cwiseMax(p_W);
     }
+    scene_min = scene_min.cwiseMin(draw.min_W);
+    scene_max = scene_max.cwiseMax(draw.max_W);
+    draws.push_back(draw);
+  }
+  // The light comes from above, so a visual entirely below every other one (the floor) shades
+  // nothing: the shadow pass skips it. What casts shadows bounds where shadows can fall.
+  Eigen::Vector3d casters_min = Eigen::Vector3d::Constant(INFINITY);
+  Eigen::Vector3d casters_max = Eigen::Vector3d::Constant(-INFINITY);
+  for (Draw& draw : draws) {
+    double lowest_other = INFINITY;
+    for (const Draw& other : draws)
+      if (&other != &draw) lowest_other = std::min(lowest_other, other.min_W.z());
+    draw.casts_shadow = !(draw.max_W.z() <= lowest_other + 1e-6);
+    if (!draw.casts_shadow) continue;
+    casters_min = casters_min.cwiseMin(draw.min_W);
+    casters_max = casters_max.cwiseMax(draw.max_W);
+  }
+  if (!(casters_min.array() <= casters_max.array()).all()) {  // nothing casts: any small box
+    casters_min = scene_min;
+    casters_max = scene_max;
   }
 
   // The light: a directional light from above, slightly from the robot's front left. Its
-  // orthographic view is the box of the scene's bounds in light space (with a small margin),
-  // which puts the shadow map's texels where the scene is.
+  // orthographic view spans, across the light, the casters' bounds (a shadow falls within its
+  // caster's outline seen from the light) and, along it, the whole scene's (with a small
+  // margin): the shadow map's texels go where shadows can be.
   const Eigen::Vector3d towards_light = Eigen::Vector3d(0.35, 0.25, 1.0).normalized();
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = 1.0;
@@ -534,9 +549,14 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
     const Eigen::Vector3d p_W((corner & 1) ? scene_max.x() : scene_min.x(),
                               (corner & 2) ? scene_max.y() : scene_min.y(),
                               (corner & 4) ? scene_max.z() : scene_min.z());
+    const Eigen::Vector3d p_Wc((corner & 1) ? casters_max.x() : casters_min.x(),
+                               (corner & 2) ? casters_max.y() : casters_min.y(),
+                               (corner & 4) ? casters_max.z() : casters_min.z());
     const Eigen::Vector3d p_L = (light_view * (draws.empty() ? centre : p_W).homogeneous()).head<3>();
-    light_min = light_min.cwiseMin(p_L);
-    light_max = light_max.cwiseMax(p_L);
+    const Eigen::Vector3d p_Lc =
+        (light_view * (draws.empty() ? centre : p_Wc).homogeneous()).head<3>();
+    light_min = light_min.cwiseMin(Eigen::Vector3d(p_Lc.x(), p_Lc.y(), p_L.z()));
+    light_max = light_max.cwiseMax(Eigen::Vector3d(p_Lc.x(), p_Lc.y(), p_L.z()));
   }
   const double margin = 0.01 * radius;
   light_min.array() -= margin;
@@ -546,8 +566,59 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
                    -light_min.z()) *
       light_view;
 
+  // The frame's triangles in world coordinates: the lit pass's indices front to back with the
+  // floor last (llvmpipe tests depth before shading, so fragments hidden behind what is already
+  // drawn cost little), then the shadow pass's (the casters only).
+  std::vector<const Draw*> lit_order;
+  lit_order.reserve(draws.size());
+  for (const Draw& draw : draws) lit_order.push_back(&draw);
+  const Eigen::Vector3d p_WEye = camera.eye();
+  auto eye_distance = [&](const Draw* draw) {
+    return (0.5 * (draw->min_W + draw->max_W) - p_WEye).norm();
+  };
+  std::stable_sort(lit_order.begin(), lit_order.end(), [&](const Draw* a, const Draw* b) {
+    if (a->casts_shadow != b->casts_shadow) return a->casts_shadow;
+    return eye_distance(a) < eye_distance(b);
+  });
+  r.frame_vertices.clear();
+  r.frame_indices.clear();
+  std::vector<unsigned> first_vertex(lit_order.size());
+  for (std::size_t d = 0; d < lit_order.size(); ++d) {
+    const Draw& draw = *lit_order[d];
+    const MeshData& mesh = draw.mesh->data;
+    first_vertex[d] = static_cast<unsigned>(r.frame_vertices.size() / 9);
+    const Eigen::Matrix4f model = to_float(draw.model);
+    for (std::size_t i = 0; i < mesh.vertices.size(); i += 6) {
+      const Eigen::Vector3f p_M(mesh.vertices[i], mesh.vertices[i + 1], mesh.vertices[i + 2]);
+      const Eigen::Vector3f n_M(mesh.vertices[i + 3], mesh.vertices[i + 4], mesh.vertices[i + 5]);
+      const Eigen::Vector3f p_W = model.topLeftCorner<3, 3>() * p_M + model.topRightCorner<3, 1>();
+      const Eigen::Vector3f n_W = draw.normal_matrix * n_M;
+      r.frame_vertices.insert(r.frame_vertices.end(),
+                              {p_W.x(), p_W.y(), p_W.z(), n_W.x(), n_W.y(), n_W.z(),
+                               draw.linear_colour.x(), draw.linear_colour.y(),
+                               draw.linear_colour.z()});
+    }
+    for (const unsigned index : mesh.indices) r.frame_indices.push_back(first_vertex[d] + index);
+  }
+  const std::size_t lit_index_count = r.frame_indices.size();
+  for (std::size_t d = 0; d < lit_order.size(); ++d) {
+    if (!lit_order[d]->casts_shadow) continue;
+    for (const unsigned index : lit_order[d]->mesh->data.indices)
+      r.frame_indices.push_back(first_vertex[d] + index);
+  }
+  const std::size_t shadow_index_count = r.frame_indices.size() - lit_index_count;
+  gl.BindVertexArray(r.frame_vao);
+  gl.BindBuffer(GL_ARRAY_BUFFER, r.frame_vbo);
+  gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(r.frame_vertices.size() * sizeof(float)),
+                r.frame_vertices.data(), GL_STREAM_DRAW);
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER,
+                static_cast<GLsizeiptr>(r.frame_indices.size() * sizeof(unsigned)),
+                r.frame_indices.data(), GL_STREAM_DRAW);
+
   gl.Enable(GL_DEPTH_TEST);
   gl.Disable(GL_CULL_FACE);
+  gl.Enable(GL_FRAMEBUFFER_SRGB);  // the lit pass writes linear colour, stored sRGB-encoded
+  const Eigen::Matrix4f light_matrix = to_float(light_view_projection);
 
   // Pass 1: depth from the light.
   gl.BindFramebuffer(GL_FRAMEBUFFER, r.shadow_fbo);
@@ -556,23 +627,22 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
   gl.Enable(GL_POLYGON_OFFSET_FILL);
   gl.PolygonOffset(1.5f, 2.0f);
   gl.UseProgram(r.shadow_program);
-  for (const Draw& draw : draws) {
-    const Eigen::Matrix4f mvp = to_float(light_view_projection * draw.model);
-    gl.UniformMatrix4fv(r.shadow_mvp, 1, GL_FALSE, mvp.data());
-    gl.BindVertexArray(draw.mesh->vao);
-    gl.DrawElements(GL_TRIANGLES, draw.mesh->index_count, GL_UNSIGNED_INT, nullptr);
-  }
+  gl.UniformMatrix4fv(r.shadow_light_view_projection, 1, GL_FALSE, light_matrix.data());
+  if (shadow_index_count > 0)
+    gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(shadow_index_count), GL_UNSIGNED_INT,
+                    reinterpret_cast<void*>(lit_index_count * sizeof(unsigned)));
   gl.Disable(GL_POLYGON_OFFSET_FILL);
 
-  // Pass 2: lit, multisampled.
-  gl.BindFramebuffer(GL_FRAMEBUFFER, r.msaa_fbo);
+  // Pass 2: lit.
+  gl.BindFramebuffer(GL_FRAMEBUFFER, r.frame_fbo);
   gl.Viewport(0, 0, width, height);
-  gl.ClearColor(kBackground[0], kBackground[1], kBackground[2], 1.0f);
+  const Eigen::Vector3f background =
+      to_linear(Eigen::Vector4d(kBackground[0], kBackground[1], kBackground[2], 1.0));
+  gl.ClearColor(background.x(), background.y(), background.z(), 1.0f);  // encoded on write
   gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   gl.UseProgram(r.lit_program);
   const Eigen::Matrix4f view_projection = to_float(
       camera.projection_matrix(static_cast<double>(width) / height) * camera.view_matrix());
-  const Eigen::Matrix4f light_matrix = to_float(light_view_projection);
   const Eigen::Vector3f light_direction = towards_light.cast<float>();
   const Eigen::Vector3f eye = camera.eye().cast<float>();
   gl.UniformMatrix4fv(r.view_projection, 1, GL_FALSE, view_projection.data());
@@ -582,40 +652,21 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
   gl.ActiveTexture(GL_TEXTURE0);
   gl.BindTexture(GL_TEXTURE_2D, r.shadow_texture);
   gl.Uniform1i(r.shadow_map, 0);
-  for (const Draw& draw : draws) {
-    const Eigen::Matrix4f model = to_float(draw.model);
-    gl.UniformMatrix4fv(r.model, 1, GL_FALSE, model.data());
-    gl.UniformMatrix3fv(r.normal_matrix, 1, GL_FALSE, draw.normal_matrix.data());
-    gl.Uniform3fv(r.linear_colour, 1, draw.linear_colour.data());
-    gl.BindVertexArray(draw.mesh->vao);
-    gl.DrawElements(GL_TRIANGLES, draw.mesh->index_count, GL_UNSIGNED_INT, nullptr);
-  }
+  if (lit_index_count > 0)
+    gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(lit_index_count), GL_UNSIGNED_INT, nullptr);
   gl.BindVertexArray(0);
 
-  // Resolve the samples and read back, flipping rows (GL's row 0 is the bottom).
-  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r.msaa_fbo);
-  gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, r.resolve_fbo);
-  gl.BlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r.resolve_fbo);
+  // Read back, then anti-alias on the CPU while converting to the Image (render/antialiasing).
   gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(width) * height * 4);
   gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, r.readback.data());
   gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
   const GLenum error = gl.GetError();
   if (error != GL_NO_ERROR)
     throw std::runtime_error("render: OpenGL error " + std::to_string(error));
 
-  Image image(width, height);
-  for (int y = 0; y < height; ++y) {
-    const std::uint8_t* source = rgba.data() + static_cast<std::size_t>(height - 1 - y) * width * 4;
-    std::uint8_t* target = image.pixel(0, y);
-    for (int x = 0; x < width; ++x) {
-      target[3 * x] = source[4 * x];
-      target[3 * x + 1] = source[4 * x + 1];
-      target[3 * x + 2] = source[4 * x + 2];
-    }
-  }
+  Image image;
+  r.antialiasing.apply(r.readback.data(), width, height, image);
   return image;
 }
 

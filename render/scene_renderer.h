@@ -1,6 +1,7 @@
 #pragma once
 // Draws scene snapshots of sim/ off screen with OSMesa: Blinn-Phong lighting from one
-// directional light plus ambient, a shadow map, 4x MSAA and sRGB output, read back as RGB8.
+// directional light plus ambient, a shadow map, sRGB output and a post-process anti-aliasing
+// pass (FXAA-like), read back as RGB8.
 
 #include <memory>
 #include <string>
@@ -31,7 +32,7 @@ class SceneRenderer {
   // mesh file cannot be loaded (naming it) or GL fails.
   Image render(const sim::SceneSnapshot& snapshot, const Camera& camera, int width, int height);
 
-  // Largest accepted width or height (GL_MAX_RENDERBUFFER_SIZE, and at most 16384).
+  // Largest accepted width or height (the GL renderbuffer and texture limits, at most 16384).
   int max_size() const { return max_size_; }
 
  private:

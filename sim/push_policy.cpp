@@ -22,6 +22,21 @@ Eigen::Vector3d object_velocity_per_step(const rl::GoalObservation& o) {
 constexpr double kEnvStep_s = 0.04;
 constexpr double kTravelPerUnitAction_m = 0.03;
 
+// Slide: the velocity (m/s) that lets the puck coast the displacement d (m) to rest. MuJoCo's
+// pyramidal friction cone has its four edges along world x and y, so the friction force is
+// bounded by |f_x| + |f_y| <= mu N: each velocity component along the diagonals (x +- y)/sqrt(2)
+// is braked on its own, at a / sqrt(2). A puck therefore curves towards the nearer diagonal and
+// is launched closer to the nearer axis than the goal: v_k = sqrt(2 (a / sqrt(2)) |d_k|).
+Eigen::Vector2d launch_velocity(const Eigen::Vector2d& d, double deceleration_m_s2) {
+  const Eigen::Vector2d e1 = Eigen::Vector2d(1.0, 1.0) / std::numbers::sqrt2;
+  const Eigen::Vector2d e2 = Eigen::Vector2d(1.0, -1.0) / std::numbers::sqrt2;
+  const double a_diagonal = deceleration_m_s2 / std::numbers::sqrt2;
+  auto speed = [&](double s) {
+    return std::copysign(std::sqrt(2.0 * a_diagonal * std::abs(s)), s);
+  };
+  return speed(d.dot(e1)) * e1 + speed(d.dot(e2)) * e2;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -146,8 +161,16 @@ Eigen::Vector4d PushPolicy::act(const rl::GoalObservation& observation) {
     if (speed_m_s > 0.05 && !pushing_) return Eigen::Vector4d::Zero();
   }
 
-  const Eigen::Vector2d u = to_goal / distance;  // along the line
-  const Eigen::Vector2d n(-u.y(), u.x());        // across it
+  // The push line: towards the goal, or (Slide) along the velocity that lets the puck coast to
+  // creep_distance_m short of it (towards the goal when it is closer than that).
+  Eigen::Vector2d launch = Eigen::Vector2d::Zero();
+  if (p.coast_deceleration_m_s2 > 0.0) {
+    const double coast = std::max(distance - p.creep_distance_m, 0.0);
+    launch = launch_velocity(coast / distance * to_goal, p.coast_deceleration_m_s2);
+  }
+  const Eigen::Vector2d u = launch.norm() > 1e-9 ? Eigen::Vector2d(launch.normalized())
+                                                 : Eigen::Vector2d(to_goal / distance);
+  const Eigen::Vector2d n(-u.y(), u.x());  // across it
   const Eigen::Vector2d rel = grip.head<2>() - object.head<2>();
   const double push_z = object.z() + p.push_height_m;
   const double dz = push_z - grip.z();
@@ -208,9 +231,9 @@ Eigen::Vector4d PushPolicy::act(const rl::GoalObservation& observation) {
     if (p.coast_deceleration_m_s2 > 0.0) {
       // Slide: creep into contact (a fast impact would bounce the puck away at an uncontrolled
       // speed), then carry the puck, speeding up, and let go once it moves fast enough to coast
-      // the rest of the way: v = sqrt(2 a d).
+      // the rest of the way (the launch speed).
       const double v_object = object_velocity_per_step(observation).head<2>().dot(u) / kEnvStep_s;
-      const double v_needed = std::sqrt(2.0 * p.coast_deceleration_m_s2 * distance);
+      const double v_needed = launch.norm();
       if (gap > 0.004 && v_object < 0.05) {
         push = p.creep_speed;
       } else if (v_object >= p.release_fraction * v_needed) {
@@ -281,12 +304,16 @@ PushPolicy::Params slide_push_params() {
   p.shape = PushPolicy::Shape::kCylinder;
   p.object_half_size_m = 0.025;  // puck radius
   p.object_half_height_m = 0.02;
-  p.push_height_m = 0.004;
+  // Grip z above the puck centre: the puck rests 6 mm sunk into the table (centre 0.4141), and
+  // 1 cm above it the fingertips (about 1.8 cm below the grip) clear the table by about 6 mm;
+  // much lower they press on it, and its friction with the fingers (1) stalls the push.
+  p.push_height_m = 0.01;
   p.safe_height_m = 0.05;  // the puck is 4 cm tall
   p.done_radius_m = 0.03;
   p.resume_radius_m = 0.045;
-  p.coast_deceleration_m_s2 = 0.95;  // friction 0.1 on the Slide table (tuned with kick)
-  p.kick_factor = 1.15;              // the accelerating fingers kick the puck ahead
+  p.coast_deceleration_m_s2 = 0.95;  // mu g = 0.98 with friction 0.1 (tuned with kick and creep)
+  p.creep_distance_m = 0.04;         // a slid puck creeps on by a few cm/s to the episode's end
+  p.kick_factor = 1.2;               // the accelerating fingers kick the puck ahead
   p.align_tolerance_m = 0.003;       // a round puck pushed off-centre veers away
   p.lateral_limit_m = 0.012;
   return p;

@@ -29,8 +29,11 @@ namespace nsr::sim {
 //
 // FetchSlide (slide_push_params): the arm cannot follow the puck to the far goals, so the
 // pusher creeps into contact, carries the puck while speeding up gradually (a fast impact kicks
-// it away uncontrolled), lets go once the puck moves fast enough to coast to the goal
-// (v = sqrt(2 a d)), and waits while it slides; if it stops short or overshoots, it tries again.
+// it away uncontrolled), lets go once the puck moves fast enough to coast to the goal, and waits
+// while it slides; if it stops short or overshoots, it tries again. The table's friction is
+// MuJoCo's pyramidal cone, which brakes the velocity along the two diagonals of the table
+// independently: the puck curves towards the nearer diagonal, so it is pushed along the launch
+// velocity that coasts it to the goal on that curve, not along the line to the goal.
 // ---------------------------------------------------------------------------------------------
 class PushPolicy : public ScriptedPolicy {
  public:
@@ -59,9 +62,13 @@ class PushPolicy : public ScriptedPolicy {
     double push_gain = 8.0;               // P gain on the remaining push distance
     double push_speed_max = 1.0;          // action bound along the push line
     double lateral_gain = 6.0;            // sideways correction while pushing
-    // Slide: the puck's deceleration while coasting (m/s^2) in v = sqrt(2 a d); 0 disables the
-    // carry-and-release behaviour (Push).
+    // Slide: the puck's deceleration mu g while coasting (m/s^2), braking the velocity along
+    // each diagonal of the table at a / sqrt(2) (MuJoCo's pyramidal friction cone, see
+    // push_policy.cpp); 0 disables the carry-and-release behaviour (Push).
     double coast_deceleration_m_s2 = 0.0;
+    // Slide: the puck creeps on after it has slid to a stop (it rocks on its rim): the launch aims
+    // this much short of the goal.
+    double creep_distance_m = 0.0;
     double creep_speed = 0.25;       // Slide: action along the line until contact
     double release_fraction = 0.95;  // Slide: let go at this fraction of the needed speed
     double push_ramp = 0.2;          // Slide: action increase per step while carrying
@@ -101,7 +108,8 @@ class PushPolicy : public ScriptedPolicy {
 };
 
 // The parameters of the pusher for FetchSlide: a puck, released to coast on the low-friction
-// table (tuned on this simulator: about 50 % final-step success over seeds 0..99).
+// table (tuned on this simulator: about 60 % final-step success over seeds 0..299; goals that
+// need a launch faster than about 0.9 m/s are out of the arm's reach).
 PushPolicy::Params slide_push_params();
 
 }  // namespace nsr::sim

@@ -12,7 +12,7 @@
 #include "experiments/episode_video.h"
 #include "experiments/experiment_config.h"
 #include "experiments/trained_policy.h"
-#include "render/camera.h"
+#include "experiments/video_cameras.h"
 #include "rl/trainer.h"
 #include "sim/fetch_env.h"
 #include "sim/scripted_policy.h"
@@ -34,8 +34,13 @@ CLI::App* add_render_command(CLI::App& app, RenderArguments& args) {
   render->add_option("--policy", args.policy, "scripted (default) or random, without a checkpoint");
   render->add_option("--episodes", args.episodes, "episodes (default 1)");
   render->add_option("--seed", args.seed, "episode e is reset with seed S + e (default 1000000)");
-  render->add_option("--camera", args.camera, "default, front, side or top");
+  render->add_option("--camera", args.camera,
+                     "default, front, side or top, or a comma-separated list of them: one video "
+                     "per camera of the same episodes, the first to --out F.mp4, each other to "
+                     "F-<camera>.mp4");
   render->add_option("--size", args.size, "video size WxH, even (default 640x480)");
+  render->add_flag("--caption", args.caption,
+                   "draw task, episode, step and success on every frame");
   render->add_option("--out", args.out, "the MP4 to write")->required();
   return render;
 }
@@ -47,11 +52,11 @@ int run_render_command(const RenderArguments& args, std::ostream& out) {
   std::tie(settings.width, settings.height) =
       parse_image_size("--size", args.size, 2, kMaxVideoSize, /*even=*/true);
   try {
-    render::Camera::named(args.camera);
+    settings.cameras = experiments::parse_camera_list(args.camera);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--camera: ") + e.what());
   }
-  settings.camera = args.camera;
+  settings.caption = args.caption;
   if (args.out.empty()) throw UsageError("--out: empty file name");
   if (args.checkpoint && args.env)
     throw UsageError("--env is for --policy without a checkpoint (a run knows its task)");
@@ -101,11 +106,14 @@ int run_render_command(const RenderArguments& args, std::ostream& out) {
       *env, policy, episodes, std::uint64_t(seed), reset_rejection, settings, args.out, [&] {
         if (scripted) scripted->reset();
       });
-  char line[512];
-  std::snprintf(line, sizeof line, "wrote %s (%d episodes, %d frames, success_rate %.4f)\n",
-                args.out.c_str(), episodes, episodes * (env->spec().max_episode_steps + 1),
-                success);
-  out << line;
+  std::string files;
+  for (const std::string& file : experiments::camera_video_paths(args.out, settings.cameras))
+    files += (files.empty() ? "" : ", ") + file;
+  char counts[128];
+  std::snprintf(counts, sizeof counts, " (%d episodes, %d frames%s, success_rate %.4f)\n", episodes,
+                episodes * (env->spec().max_episode_steps + 1),
+                settings.cameras.size() > 1 ? " each" : "", success);
+  out << "wrote " << files << counts;
   return 0;
 }
 

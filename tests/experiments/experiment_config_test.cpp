@@ -110,7 +110,8 @@ ExperimentConfig unusual_config() {
   config.checkpoint_buffers = false;
   config.video_every_epochs = 3;
   config.video_episodes = 2;
-  config.video_camera = "top";
+  config.video_camera = "top, side";
+  config.video_caption = true;
   config.video_required = false;
   return config;
 }
@@ -159,7 +160,7 @@ TEST_F(ExperimentConfigTest, DefaultsAreTheNsrReferenceSettingsOfFetchPush) {
 
 TEST_F(ExperimentConfigTest, KeysAreEveryFieldOnceInToYamlOrder) {
   const std::vector<std::string>& keys = experiment_config_keys();
-  EXPECT_EQ(keys.size(), 39u);  // every ExperimentConfig field but source_file
+  EXPECT_EQ(keys.size(), 40u);  // every ExperimentConfig field but source_file
   EXPECT_EQ(keys.front(), "name");
   EXPECT_EQ(keys.back(), "video_required");
   for (const char* absent : {"base", "source_file"})
@@ -224,6 +225,11 @@ reset_rejection: 0.05
 threads: 4
 checkpoint_every_epochs: 10
 checkpoint_buffers: false
+video_every_epochs: 2
+video_episodes: 3
+video_camera: default,top
+video_caption: true
+video_required: false
 )");
   const ExperimentConfig config = load_experiment_config(path);
   EXPECT_EQ(config.name, "push_counts");
@@ -260,6 +266,11 @@ checkpoint_buffers: false
   EXPECT_EQ(config.threads, 4);
   EXPECT_EQ(config.checkpoint_every_epochs, 10);
   EXPECT_FALSE(config.checkpoint_buffers);
+  EXPECT_EQ(config.video_every_epochs, 2);
+  EXPECT_EQ(config.video_episodes, 3);
+  EXPECT_EQ(config.video_camera, "default,top");
+  EXPECT_TRUE(config.video_caption);
+  EXPECT_FALSE(config.video_required);
   EXPECT_EQ(config.source_file, path);
 }
 
@@ -356,6 +367,10 @@ TEST_F(ExperimentConfigTest, WrongTypeNamesKeyAndValue) {
       {"name: {a: 1}", "key 'name': expected a string, got a map"},
       {"task: null", "key 'task': expected a string, got null"},
       {"reset_rejection: off", "key 'reset_rejection': expected a number or null, got 'off'"},
+      {"video_caption: yes", "key 'video_caption': expected true or false, got 'yes'"},
+      {"video_caption: \"true\"",
+       "key 'video_caption': expected true or false, got the quoted string 'true'"},
+      {"video_camera: [default, top]", "key 'video_camera': expected a string, got a sequence"},
   };
   for (const Case& c : cases) {
     const std::string path = write("c.yaml", "# types\n" + c.line + "\n");
@@ -396,6 +411,13 @@ TEST_F(ExperimentConfigTest, OutOfRangeValuesNameKeyAndRange) {
       {"name: a/b", "key 'name': must be a folder name (not empty, no '/'), got 'a/b'"},
       {"runs_dir: ''", "key 'runs_dir': must not be empty"},
       {"checkpoint_every_epochs: 0", "key 'checkpoint_every_epochs': must be >= 1, got 0"},
+      {"video_camera: moon",
+       "key 'video_camera': unknown camera 'moon' (known: default, front, side, top)"},
+      {"video_camera: default,moon",
+       "key 'video_camera': unknown camera 'moon' (known: default, front, side, top)"},
+      {"video_camera: top, default, top", "key 'video_camera': camera 'top' listed twice"},
+      {"video_camera: default,", "key 'video_camera': empty camera name in 'default,'"},
+      {"video_camera: ''", "key 'video_camera': names no camera"},
   };
   for (const Case& c : cases) {
     const std::string path = write("c.yaml", "# ranges\nseed: 1\n" + c.line + "\n");
@@ -557,6 +579,36 @@ TEST_F(ExperimentConfigTest, ResetRejectionNullDisablesIt) {
   EXPECT_EQ(
       load_experiment_config(path, {"reset_rejection=none", "reset_rejection=0.1"}).reset_rejection,
       0.1);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Videos
+// ---------------------------------------------------------------------------------------------
+
+TEST_F(ExperimentConfigTest, VideoCaptionAndCameraLists) {
+  const ExperimentConfig defaults;
+  EXPECT_FALSE(defaults.video_caption);
+  EXPECT_EQ(defaults.video_camera, "default");
+  const std::string path = write("v.yaml", "video_every_epochs: 1\nvideo_camera: top, default\n");
+  const ExperimentConfig config =
+      load_experiment_config(path, {"video_caption=true", "video_camera=side,front"});
+  EXPECT_TRUE(config.video_caption);
+  EXPECT_EQ(config.video_camera, "side,front");
+  EXPECT_EQ(load_experiment_config(path).video_camera, "top, default");
+  // Bad lists in overrides name the override.
+  EXPECT_EQ(load_error(path, {"video_camera=default,default"}),
+            "override 'video_camera=default,default': key 'video_camera': camera 'default' "
+            "listed twice");
+  EXPECT_EQ(load_error(path, {"video_caption=1"}),
+            "override 'video_caption=1': key 'video_caption': expected true or false, got '1'");
+  // A list written back reads back the same.
+  ExperimentConfig listed = config;
+  const std::string resolved = write("resolved.yaml", to_yaml(listed));
+  listed.source_file = resolved;
+  EXPECT_EQ(load_experiment_config(resolved), listed);
+  EXPECT_NE(to_yaml(listed).find("\nvideo_camera: \"side,front\"\nvideo_caption: true\n"),
+            std::string::npos)
+      << to_yaml(listed);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -208,6 +208,35 @@ TEST_F(TrainCommandTest, EvaluationVideosOnTheSchedule) {
   EXPECT_TRUE(fs::exists(run_folder() / "finished"));
 }
 
+// A camera list: one simulation, one video per camera (the first with Gymnasium's name, the
+// others with "-<camera>"), captioned; a bad list is a config error naming the file and line.
+TEST_F(TrainCommandTest, EvaluationVideosOfSeveralCamerasWithCaptions) {
+  const auto result = run({"train", tiny_config(1), "video_every_epochs=1",
+                           "video_camera=top,default", "video_caption=true"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  std::vector<std::string> videos;
+  for (const auto& entry : fs::directory_iterator(run_folder() / "videos"))
+    videos.push_back(entry.path().filename().string());
+  std::sort(videos.begin(), videos.end());
+  EXPECT_EQ(videos,
+            (std::vector<std::string>{"rl-video-episode-2-default.mp4", "rl-video-episode-2.mp4"}));
+  for (const std::string& video : videos)
+    EXPECT_EQ(render::probe_video((run_folder() / "videos" / video).string()).frame_count, 51);
+  std::ifstream log(run_folder() / "train.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), {});
+  EXPECT_NE(text.find("rl-video-episode-2.mp4, " +
+                      (run_folder() / "videos" / "rl-video-episode-2-default.mp4").string() +
+                      ": 1 episodes"),
+            std::string::npos)
+      << text;
+
+  const std::string bad = write("bad.yaml", "base: tiny.yaml\nvideo_camera: top,side,top\n");
+  const auto failed = run({"train", bad});
+  EXPECT_EQ(failed.exit_code, 2);
+  EXPECT_EQ(failed.err,
+            "nsr train: error: " + bad + ":2: key 'video_camera': camera 'top' listed twice\n");
+}
+
 TEST_F(TrainCommandTest, ResumeNeedsARunFolder) {
   const auto result = run({"train", "--resume", (folder_ / "nowhere").string()});
   EXPECT_EQ(result.exit_code, 2);

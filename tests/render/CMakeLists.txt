@@ -1,5 +1,5 @@
-# tests/render/: the off-screen renderer (OSMesa) on scenes of the Fetch tasks, and
-# `nsr snapshot`.
+# tests/render/: the off-screen renderer (OSMesa) on scenes of the Fetch tasks, `nsr snapshot`,
+# the video encoder, the bitmap font and captions.
 find_package(PNG REQUIRED)
 
 nsr_add_test(scene_renderer_test scene_renderer_test.cpp)
@@ -11,3 +11,13 @@ target_link_libraries(snapshot_command_test PRIVATE nsr_cli nsr_render PNG::PNG)
 
 nsr_add_test(video_encoder_test video_encoder_test.cpp)
 target_link_libraries(video_encoder_test PRIVATE nsr_render GTest::gmock)
+
+nsr_add_test(bitmap_font_test bitmap_font_test.cpp)
+target_link_libraries(bitmap_font_test PRIVATE nsr_render)
+
+nsr_add_test(caption_test caption_test.cpp)
+target_link_libraries(caption_test PRIVATE nsr_render)
+
+# The CPU post-process anti-aliasing of frames.
+nsr_add_test(antialiasing_test antialiasing_test.cpp)
+target_link_libraries(antialiasing_test PRIVATE nsr_render)
