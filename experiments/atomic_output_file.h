@@ -22,6 +22,9 @@ class AtomicOutputFile {
 
   // The stream to write to.
   std::ofstream& stream() { return stream_; }
+  // The temporary file's name, for a writer that opens files by name (the video encoder): what
+  // it leaves there, even a file renamed over it, is what commit() renames to the target.
+  const std::filesystem::path& temporary_path() const { return temporary_; }
   // Flushes and closes the temporary file and renames it over the target. Throws
   // std::runtime_error naming the target when writing or renaming failed.
   void commit();

@@ -3,16 +3,11 @@
 
 #include "experiments/episode_video.h"
 
-#include <unistd.h>
-
-#include <algorithm>
 #include <charconv>
-#include <filesystem>
 #include <memory>
 #include <stdexcept>
-#include <system_error>
-#include <utility>
 
+#include "experiments/atomic_output_file.h"
 #include "experiments/video_cameras.h"
 #include "render/camera.h"
 #include "render/caption.h"
@@ -22,76 +17,6 @@
 #include "sim/fetch_env.h"
 
 namespace nsr::experiments {
-namespace {
-
-// ---------------------------------------------------------------------------------------------
-// Cameras
-// ---------------------------------------------------------------------------------------------
-
-// The cameras of `names`; throws std::invalid_argument when there is none, one is unknown or
-// one is listed twice.
-std::vector<render::Camera> cameras_of(const std::vector<std::string>& names) {
-  if (names.empty()) throw std::invalid_argument("video: no camera");
-  std::vector<render::Camera> cameras;
-  for (auto name = names.begin(); name != names.end(); ++name) {
-    if (std::find(names.begin(), name, *name) != name)
-      throw std::invalid_argument("camera '" + *name + "' listed twice");
-    cameras.push_back(render::Camera::named(*name));
-  }
-  return cameras;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Files that appear together
-// ---------------------------------------------------------------------------------------------
-
-// The videos of several cameras, each encoded to a temporary name beside its file
-// ("<file>.tmp-<pid>", itself written through the encoder's ".partial") and renamed into place
-// by commit() once every video is finished: a failure while rendering or encoding leaves none
-// of them (only a failed rename, after all are complete, can leave the earlier files renamed).
-// Temporary files not committed are removed.
-class StagedVideoFiles {
- public:
-  // The final files (one per camera).
-  explicit StagedVideoFiles(std::vector<std::string> final_paths)
-      : final_paths_(std::move(final_paths)) {
-    for (const std::string& path : final_paths_)
-      temporary_paths_.push_back(final_paths_.size() == 1
-                                     ? path  // one file: the encoder's own rename is enough
-                                     : path + ".tmp-" + std::to_string(::getpid()));
-  }
-  // Removes the temporary files that were not renamed.
-  ~StagedVideoFiles() {
-    if (final_paths_.size() == 1) return;
-    for (std::size_t i = committed_; i < temporary_paths_.size(); ++i) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary_paths_[i], ignored);
-    }
-  }
-  StagedVideoFiles(const StagedVideoFiles&) = delete;
-  StagedVideoFiles& operator=(const StagedVideoFiles&) = delete;
-
-  // Where camera i's encoder writes.
-  const std::string& encoder_path(std::size_t i) const { return temporary_paths_[i]; }
-  // Renames every finished video into place; throws std::runtime_error naming the file.
-  void commit() {
-    if (final_paths_.size() == 1) return;
-    for (; committed_ < final_paths_.size(); ++committed_) {
-      std::error_code error;
-      std::filesystem::rename(temporary_paths_[committed_], final_paths_[committed_], error);
-      if (error)
-        throw std::runtime_error("cannot write '" + final_paths_[committed_] +
-                                 "': " + error.message());
-    }
-  }
-
- private:
-  std::vector<std::string> final_paths_;      // the videos to produce, one per camera
-  std::vector<std::string> temporary_paths_;  // where they are encoded until commit()
-  std::size_t committed_ = 0;                 // files renamed so far
-};
-
-}  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // Frames
@@ -117,7 +42,7 @@ double render_episode_frames(sim::FetchEnv& env, const VideoPolicy& policy, int 
                              std::uint64_t seed, std::optional<double> reset_rejection,
                              const VideoSettings& settings, const VideoFrameSink& sink,
                              const std::function<void()>& on_reset) {
-  const std::vector<render::Camera> cameras = cameras_of(settings.cameras);
+  const std::vector<render::Camera> cameras = cameras_named(settings.cameras);
   const render::CaptionStyle caption_style =
       render::CaptionStyle::for_image_size(settings.width, settings.height);
   render::SceneRenderer renderer;
@@ -125,6 +50,7 @@ double render_episode_frames(sim::FetchEnv& env, const VideoPolicy& policy, int 
   std::string caption;
   caption.reserve(96);
   VideoFrame frame;
+  render::Image image;  // every frame is drawn into the same image
 
   // Renders the env's current state from every camera into the sink.
   const auto emit_state = [&] {
@@ -133,7 +59,7 @@ double render_episode_frames(sim::FetchEnv& env, const VideoPolicy& policy, int 
       format_video_caption(env.spec().id, frame.episode, frame.step, frame.success, caption);
     const sim::SceneSnapshot snapshot = env.scene_snapshot();  // one snapshot for all cameras
     for (std::size_t c = 0; c < cameras.size(); ++c) {
-      render::Image image = renderer.render(snapshot, cameras[c], settings.width, settings.height);
+      renderer.render(snapshot, cameras[c], settings.width, settings.height, image);
       if (settings.caption) render::draw_caption(image, caption, caption_style);
       frame.camera_index = c;
       sink(frame, image);
@@ -169,12 +95,18 @@ double record_episode_video(sim::FetchEnv& env, const VideoPolicy& policy, int e
                             std::uint64_t seed, std::optional<double> reset_rejection,
                             const VideoSettings& settings, const std::string& path,
                             const std::function<void()>& on_reset) {
-  cameras_of(settings.cameras);  // a bad list fails before any file is opened
-  StagedVideoFiles files(camera_video_paths(path, settings.cameras));
+  cameras_named(settings.cameras);  // a bad list fails before any file is opened
+  // Every video is finished under its temporary name before the first is renamed into place, so
+  // a failure while rendering or encoding leaves none (only a failed rename, once all are
+  // complete, can leave the earlier ones in place). On a failure the encoders (destroyed first)
+  // remove their ".partial" files, then the files their temporaries.
+  std::vector<std::unique_ptr<AtomicOutputFile>> files;
   std::vector<std::unique_ptr<render::VideoEncoder>> encoders;
-  for (std::size_t c = 0; c < settings.cameras.size(); ++c)
-    encoders.push_back(std::make_unique<render::VideoEncoder>(files.encoder_path(c), settings.width,
-                                                              settings.height, settings.fps));
+  for (const std::string& file : camera_video_paths(path, settings.cameras)) {
+    files.push_back(std::make_unique<AtomicOutputFile>(file));
+    encoders.push_back(std::make_unique<render::VideoEncoder>(
+        files.back()->temporary_path().string(), settings.width, settings.height, settings.fps));
+  }
   const double success = render_episode_frames(
       env, policy, episodes, seed, reset_rejection, settings,
       [&](const VideoFrame& frame, const render::Image& image) {
@@ -182,7 +114,7 @@ double record_episode_video(sim::FetchEnv& env, const VideoPolicy& policy, int e
       },
       on_reset);
   for (const auto& encoder : encoders) encoder->finish();
-  files.commit();
+  for (const auto& file : files) file->commit();
   return success;
 }
 

@@ -70,7 +70,7 @@ void format_video_caption(std::string_view task_id, int episode, int step, bool 
 // captioned when settings.caption, into `sink`. Returns the fraction of episodes that succeeded
 // at their last step. `on_reset` (if any) is called after each episode's reset (a scripted
 // policy restarts there). Throws std::invalid_argument on a bad camera list (see
-// parse_camera_list) and std::runtime_error when rendering (OSMesa) fails.
+// cameras_named) and std::runtime_error when rendering (OSMesa) fails.
 double render_episode_frames(sim::FetchEnv& env, const VideoPolicy& policy, int episodes,
                              std::uint64_t seed, std::optional<double> reset_rejection,
                              const VideoSettings& settings, const VideoFrameSink& sink,
@@ -82,9 +82,9 @@ double render_episode_frames(sim::FetchEnv& env, const VideoPolicy& policy, int 
 
 // Records the episodes of render_episode_frames into one MP4 per camera, at
 // camera_video_paths(path, settings.cameras): `path` for the first camera, `<stem>-<camera>.mp4`
-// beside it for each other. Every file is written in full or not at all; with several cameras
-// the videos are finished under temporary names and renamed into place only once all of them
-// are complete. Returns the success fraction. Throws std::invalid_argument on a bad camera
+// beside it for each other. Every file is written in full or not at all: the videos are
+// finished under temporary names (experiments/atomic_output_file.h) and renamed into place only
+// once all of them are complete. Returns the success fraction. Throws std::invalid_argument on a bad camera
 // list, std::runtime_error when rendering or encoding fails, naming the file.
 double record_episode_video(sim::FetchEnv& env, const VideoPolicy& policy, int episodes,
                             std::uint64_t seed, std::optional<double> reset_rejection,

@@ -94,13 +94,10 @@ void TrainingRun::record_video(const rl::CycleReport& report) {
         },
         config_.video_episodes, rl::derived_seed(config_.seed, 0x766964656full, report.epoch),
         config_.reset_rejection, settings, path.string());
-    std::string files;
-    for (const std::string& file : camera_video_paths(path.string(), settings.cameras))
-      files += (files.empty() ? "" : ", ") + file;
     char counts[64];
     std::snprintf(counts, sizeof counts, ": %d episodes, success %.2f", config_.video_episodes,
                   success);
-    log("video " + files + counts);
+    log("video " + camera_video_list(path.string(), settings.cameras) + counts);
   } catch (const std::exception& e) {
     if (config_.video_required)
       throw std::runtime_error(std::string(e.what()) +

@@ -6,8 +6,6 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "render/camera.h"
-
 namespace nsr::experiments {
 namespace {
 
@@ -19,33 +17,32 @@ std::string_view trimmed(std::string_view text) {
   return text;
 }
 
-// "a, b, c".
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
-  return text;
-}
-
 }  // namespace
 
 std::vector<std::string> parse_camera_list(std::string_view text) {
   if (trimmed(text).empty()) throw std::invalid_argument("names no camera");
-  const std::vector<std::string> known = render::Camera::names();
-  std::vector<std::string> cameras;
+  std::vector<std::string> names;
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    const std::string name(
+    names.emplace_back(
         trimmed(text.substr(start, comma == std::string_view::npos ? comma : comma - start)));
-    if (name.empty())
+    if (names.back().empty())
       throw std::invalid_argument("empty camera name in '" + std::string(text) + "'");
-    if (std::find(known.begin(), known.end(), name) == known.end())
-      throw std::invalid_argument("unknown camera '" + name + "' (known: " + joined(known) + ")");
-    if (std::find(cameras.begin(), cameras.end(), name) != cameras.end())
-      throw std::invalid_argument("camera '" + name + "' listed twice");
-    cameras.push_back(name);
     if (comma == std::string_view::npos) break;
     start = comma + 1;
+  }
+  cameras_named(names);  // unknown and repeated names
+  return names;
+}
+
+std::vector<render::Camera> cameras_named(const std::vector<std::string>& names) {
+  if (names.empty()) throw std::invalid_argument("names no camera");
+  std::vector<render::Camera> cameras;
+  for (auto name = names.begin(); name != names.end(); ++name) {
+    cameras.push_back(render::Camera::named(*name));
+    if (std::find(names.begin(), name, *name) != name)
+      throw std::invalid_argument("camera '" + *name + "' listed twice");
   }
   return cameras;
 }
@@ -64,6 +61,13 @@ std::vector<std::string> camera_video_paths(const std::string& path,
     paths.push_back(other.string());
   }
   return paths;
+}
+
+std::string camera_video_list(const std::string& path, const std::vector<std::string>& cameras) {
+  std::string list;
+  for (const std::string& file : camera_video_paths(path, cameras))
+    list += (list.empty() ? "" : ", ") + file;
+  return list;
 }
 
 }  // namespace nsr::experiments

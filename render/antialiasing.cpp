@@ -43,9 +43,10 @@ void Antialiasing::apply(const std::uint8_t* rgba, int width, int height, Image&
   if (width < 3 || height < 3) return;
 
   // ------------------------------------------------------------------ edges
-  // The blends read the unblended copy: each pixel's result depends on the input only. A pixel
-  // is blended with one of its 4 neighbours, so keep the input rows around: blend from a copy.
-  input_.assign(out.rgb.begin(), out.rgb.end());
+  // Blends read the unblended input (`rgba`), so each pixel's result depends on the input only.
+  auto input_pixel = [&](int x, int y) {
+    return rgba + (static_cast<std::size_t>(height - 1 - y) * w + static_cast<std::size_t>(x)) * 4;
+  };
   auto L = [&](int x, int y) {
     x = std::clamp(x, 0, width - 1);
     y = std::clamp(y, 0, height - 1);
@@ -116,9 +117,8 @@ void Antialiasing::apply(const std::uint8_t* rgba, int width, int height, Image&
       const float contrast = smoothstep01(std::abs(average - m) / range);
       const float blend = std::max(edge_blend, 0.75f * contrast * contrast);
 
-      const std::uint8_t* a = input_.data() + (static_cast<std::size_t>(y) * w + x) * 3;
-      const std::uint8_t* b =
-          input_.data() + (static_cast<std::size_t>(y + across_y) * w + (x + across_x)) * 3;
+      const std::uint8_t* a = input_pixel(x, y);
+      const std::uint8_t* b = input_pixel(x + across_x, y + across_y);
       std::uint8_t* target = out.pixel(x, y);
       for (int c = 0; c < 3; ++c)
         target[c] = static_cast<std::uint8_t>(std::lround(a[c] + blend * (b[c] - a[c])));

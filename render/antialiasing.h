@@ -32,8 +32,7 @@ class Antialiasing {
   void apply(const std::uint8_t* rgba, int width, int height, Image& out);
 
  private:
-  std::vector<float> luma_;          // per pixel, top row first (reused between frames)
-  std::vector<std::uint8_t> input_;  // the unblended RGB rows (reused between frames)
+  std::vector<float> luma_;  // per pixel, top row first (reused between frames)
 };
 
 }  // namespace nsr::render

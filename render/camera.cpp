@@ -41,7 +41,7 @@ Camera Camera::named(const std::string& name) {
   }
   std::string list;
   for (const std::string& known : names()) list += (list.empty() ? "" : ", ") + known;
-  throw std::invalid_argument("unknown camera '" + name + "' (expected one of " + list + ")");
+  throw std::invalid_argument("unknown camera '" + name + "' (known: " + list + ")");
 }
 
 std::vector<std::string> Camera::names() { return {"default", "front", "side", "top"}; }

@@ -22,7 +22,8 @@ struct Camera {
   double far_m = 50.0;                                        // far clip plane
 
   // The named camera: "default" (the Fetch tasks' MuJoCo view), "front", "side" or "top";
-  // throws std::invalid_argument listing the names otherwise.
+  // throws std::invalid_argument listing the names otherwise ("unknown camera 'moon' (known:
+  // default, front, side, top)").
   static Camera named(const std::string& name);
   // The names accepted by named().
   static std::vector<std::string> names();

@@ -97,7 +97,7 @@ PixelRect draw_caption(Image& image, std::string_view text, const CaptionStyle& 
   darken(image, box, style.box_opacity);
 
   const int scale = style.scale;
-  const long long text_left = 1LL * (style.margin + style.padding) * scale;
+  const long long text_left = (1LL * style.margin + style.padding) * scale;  // no int overflow
   const long long text_top = text_left;
   const long long box_right = box.x + box.width;    // clipped: text beyond it is not drawn
   const long long box_bottom = box.y + box.height;  // clipped: rows below it are not drawn

@@ -340,6 +340,18 @@ Eigen::Matrix4d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& targe
 
 }  // namespace
 
+// One visual of a frame: its mesh, pose and colour, where it is, and where its vertices go in
+// the frame's vertex buffer.
+struct Draw {
+  const Mesh* mesh = nullptr;
+  Eigen::Matrix4d model;            // mesh frame to world, with the visual's scale
+  Eigen::Matrix3f normal_matrix;    // its inverse transpose, for normals
+  Eigen::Vector3f linear_colour;    // the visual's sRGB colour in linear light
+  Eigen::Vector3d min_W, max_W;     // its world bounding box
+  bool casts_shadow = true;         // whether the shadow pass draws it
+  unsigned first_vertex = 0;        // index of its first vertex in the frame's buffer
+};
+
 // ---------------------------------------------------------------------------------------------
 // Resources
 // ---------------------------------------------------------------------------------------------
@@ -356,6 +368,8 @@ struct SceneRenderer::Resources {
   GLuint frame_vao = 0, frame_vbo = 0, frame_ebo = 0;
   std::vector<float> frame_vertices;
   std::vector<unsigned> frame_indices;
+  std::vector<Draw> draws;            // the frame's visuals (reused between frames)
+  std::vector<Draw*> lit_order;       // the same, front to back, the floor last
   GLuint shadow_fbo = 0, shadow_texture = 0;
   GLuint frame_fbo = 0, frame_colour = 0, frame_depth = 0;  // the lit frame
   int width = 0, height = 0;                                // of the current frame framebuffer
@@ -421,6 +435,13 @@ SceneRenderer::~SceneRenderer() = default;  // destroying the context frees its 
 
 Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& camera, int width,
                             int height) {
+  Image image;
+  render(snapshot, camera, width, height, image);
+  return image;
+}
+
+void SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& camera, int width,
+                           int height, Image& image) {
   if (width < 1 || height < 1 || width > max_size_ || height > max_size_)
     throw std::invalid_argument("render: image size " + std::to_string(width) + "x" +
                                 std::to_string(height) + " outside 1x1 to " +
@@ -454,16 +475,8 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
   }
 
   // The mesh and model matrix (mesh frame to world) of every visual; meshes load once.
-  struct Draw {
-    const Mesh* mesh;
-    Eigen::Matrix4d model;
-    Eigen::Matrix3f normal_matrix;
-    Eigen::Vector3f linear_colour;  // the visual's sRGB colour in linear light
-    Eigen::Vector3d min_W, max_W;  // its world bounding box
-    bool casts_shadow = true;      // whether the shadow pass draws it
-  };
-  std::vector<Draw> draws;
-  draws.reserve(snapshot.visuals.size());
+  std::vector<Draw>& draws = r.draws;
+  draws.clear();
   Eigen::Vector3d scene_min = Eigen::Vector3d::Constant(INFINITY);
   Eigen::Vector3d scene_max = Eigen::Vector3d::Constant(-INFINITY);
   for (const sim::SceneVisual& visual : snapshot.visuals) {
@@ -569,9 +582,9 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
   // The frame's triangles in world coordinates: the lit pass's indices front to back with the
   // floor last (llvmpipe tests depth before shading, so fragments hidden behind what is already
   // drawn cost little), then the shadow pass's (the casters only).
-  std::vector<const Draw*> lit_order;
-  lit_order.reserve(draws.size());
-  for (const Draw& draw : draws) lit_order.push_back(&draw);
+  std::vector<Draw*>& lit_order = r.lit_order;
+  lit_order.clear();
+  for (Draw& draw : draws) lit_order.push_back(&draw);
   const Eigen::Vector3d p_WEye = camera.eye();
   auto eye_distance = [&](const Draw* draw) {
     return (0.5 * (draw->min_W + draw->max_W) - p_WEye).norm();
@@ -582,11 +595,10 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
   });
   r.frame_vertices.clear();
   r.frame_indices.clear();
-  std::vector<unsigned> first_vertex(lit_order.size());
-  for (std::size_t d = 0; d < lit_order.size(); ++d) {
-    const Draw& draw = *lit_order[d];
+  for (Draw* draw_pointer : lit_order) {
+    Draw& draw = *draw_pointer;
     const MeshData& mesh = draw.mesh->data;
-    first_vertex[d] = static_cast<unsigned>(r.frame_vertices.size() / 9);
+    draw.first_vertex = static_cast<unsigned>(r.frame_vertices.size() / 9);
     const Eigen::Matrix4f model = to_float(draw.model);
     for (std::size_t i = 0; i < mesh.vertices.size(); i += 6) {
       const Eigen::Vector3f p_M(mesh.vertices[i], mesh.vertices[i + 1], mesh.vertices[i + 2]);
@@ -598,13 +610,13 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
                                draw.linear_colour.x(), draw.linear_colour.y(),
                                draw.linear_colour.z()});
     }
-    for (const unsigned index : mesh.indices) r.frame_indices.push_back(first_vertex[d] + index);
+    for (const unsigned index : mesh.indices) r.frame_indices.push_back(draw.first_vertex + index);
   }
   const std::size_t lit_index_count = r.frame_indices.size();
-  for (std::size_t d = 0; d < lit_order.size(); ++d) {
-    if (!lit_order[d]->casts_shadow) continue;
-    for (const unsigned index : lit_order[d]->mesh->data.indices)
-      r.frame_indices.push_back(first_vertex[d] + index);
+  for (const Draw* draw : lit_order) {
+    if (!draw->casts_shadow) continue;
+    for (const unsigned index : draw->mesh->data.indices)
+      r.frame_indices.push_back(draw->first_vertex + index);
   }
   const std::size_t shadow_index_count = r.frame_indices.size() - lit_index_count;
   gl.BindVertexArray(r.frame_vao);
@@ -665,9 +677,7 @@ Image SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& ca
   if (error != GL_NO_ERROR)
     throw std::runtime_error("render: OpenGL error " + std::to_string(error));
 
-  Image image;
   r.antialiasing.apply(r.readback.data(), width, height, image);
-  return image;
 }
 
 Image render_snapshot(const sim::SceneSnapshot& snapshot, const Camera& camera, int width,

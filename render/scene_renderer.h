@@ -31,6 +31,10 @@ class SceneRenderer {
   // std::invalid_argument on a size below 1 or above the GL limit, std::runtime_error when a
   // mesh file cannot be loaded (naming it) or GL fails.
   Image render(const sim::SceneSnapshot& snapshot, const Camera& camera, int width, int height);
+  // The same into `image` (resized as needed), which lets a caller reuse one image's memory for
+  // every frame of a video.
+  void render(const sim::SceneSnapshot& snapshot, const Camera& camera, int width, int height,
+              Image& image);
 
   // Largest accepted width or height (the GL renderbuffer and texture limits, at most 16384).
   int max_size() const { return max_size_; }

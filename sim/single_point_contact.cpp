@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "sim/bullet_conversions.h"
@@ -117,20 +118,11 @@ SinglePointContact::SinglePointContact(PhysicsWorld& world, btRigidBody& cylinde
 
 SinglePointContact::~SinglePointContact() { world_.remove_substep_listener(this); }
 
-Eigen::Vector3d SinglePointContact::force_W() const {
-  Eigen::Vector3d impulse = Eigen::Vector3d::Zero();
-  if (!active_ || dt_s_ <= 0) return impulse;
-  for (int e = 0; e < kEdges; ++e) impulse += impulses_[e] * edges_W_[e];
-  return impulse / dt_s_;
-}
-
 // ---------------------------------------------------------------------------------------------
 // One substep's contact
 // ---------------------------------------------------------------------------------------------
 
 void SinglePointContact::before_substep(double dt_s) {
-  dt_s_ = dt_s;
-  impulses_.setZero();
   active_ = false;
 
   // The contact, as MuJoCo's mjc_Convex finds it: the cylinder A is geom 1, the box B geom 2.
@@ -180,28 +172,29 @@ void SinglePointContact::before_substep(double dt_s) {
   const Eigen::Vector3d v_free_W = v_W + dt_s * to_eigen(cylinder_.getGravity());
   const Eigen::Matrix3d I_inv_W = to_eigen(cylinder_.getInvInertiaTensorWorld());
   const std::array<Eigen::Vector3d, kEdges> tangent_W = {t_W[0], -t_W[0], t_W[1], -t_W[1]};
-  std::array<Eigen::Vector3d, kEdges> angular_W;
+  std::array<Eigen::Vector3d, kEdges> edges_W;    // the edge directions n +- mu t
+  std::array<Eigen::Vector3d, kEdges> angular_W;  // r x edge
   Eigen::Vector4d c;
   for (int e = 0; e < kEdges; ++e) {
-    edges_W_[e] = normal_W_ + mu * tangent_W[e];
-    angular_W[e] = r_W.cross(edges_W_[e]);
-    const double v_edge = edges_W_[e].dot(v_W) + angular_W[e].dot(w_W);
+    edges_W[e] = normal_W_ + mu * tangent_W[e];
+    angular_W[e] = r_W.cross(edges_W[e]);
+    const double v_edge = edges_W[e].dot(v_W) + angular_W[e].dot(w_W);
     const double a_ref = -b * v_edge - k * d * distance_m_;
     const double v_target = v_edge + dt_s * a_ref;
-    c[e] = v_target - (edges_W_[e].dot(v_free_W) + angular_W[e].dot(w_W));
+    c[e] = v_target - (edges_W[e].dot(v_free_W) + angular_W[e].dot(w_W));
   }
   Eigen::Matrix4d A_plus_R;
   for (int i = 0; i < kEdges; ++i)
     for (int j = 0; j < kEdges; ++j)
-      A_plus_R(i, j) = inverse_mass * edges_W_[i].dot(edges_W_[j]) +
+      A_plus_R(i, j) = inverse_mass * edges_W[i].dot(edges_W[j]) +
                        angular_W[i].dot(I_inv_W * angular_W[j]) + (i == j ? regulariser : 0.0);
 
-  impulses_ = solve_small_lcp(A_plus_R, c);
+  const Eigen::Vector4d impulses = solve_small_lcp(A_plus_R, c);
 
   // Apply the impulse at the contact point through M + dt D (MuJoCo's implicit damping); Bullet
   // adds gravity and the other contacts after.
   Eigen::Vector3d impulse_W = Eigen::Vector3d::Zero();
-  for (int e = 0; e < kEdges; ++e) impulse_W += impulses_[e] * edges_W_[e];
+  for (int e = 0; e < kEdges; ++e) impulse_W += impulses[e] * edges_W[e];
   const double damping_step = dt_s * parameters_.cylinder_damping;
   const double mass = 1.0 / inverse_mass;
   const Eigen::Vector3d delta_v_W = impulse_W / (mass + damping_step);

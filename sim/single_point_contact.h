@@ -12,7 +12,6 @@
 // MuJoCo's does (docs/physics.md).
 
 #include <Eigen/Core>
-#include <array>
 
 #include "sim/physics_world.h"
 #include "sim/soft_constraint.h"
@@ -77,9 +76,6 @@ class SinglePointContact : public PhysicsWorld::SubstepListener {
   const Eigen::Vector3d& p_WC() const { return p_WC_; }
   // The contact normal in world, pointing from the box into the cylinder.
   const Eigen::Vector3d& normal_W() const { return normal_W_; }
-  // The edge impulses (N s) and the total force on the cylinder (N) of the last substep.
-  const Eigen::Vector4d& edge_impulses() const { return impulses_; }
-  Eigen::Vector3d force_W() const;
 
   // ------------------------------------------------------------------ SubstepListener
   // Finds the contact, solves it and applies its impulse.
@@ -96,11 +92,8 @@ class SinglePointContact : public PhysicsWorld::SubstepListener {
 
   bool active_ = false;
   double distance_m_ = 0.0;
-  double dt_s_ = 0.0;
   Eigen::Vector3d p_WC_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal_W_ = Eigen::Vector3d::UnitZ();
-  std::array<Eigen::Vector3d, kEdges> edges_W_{};  // the edge directions n +- mu t (world)
-  Eigen::Vector4d impulses_ = Eigen::Vector4d::Zero();
 };
 
 // The unique solution f of the linear complementarity problem  M f - c = w,  f >= 0, w >= 0,

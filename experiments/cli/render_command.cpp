@@ -106,14 +106,11 @@ int run_render_command(const RenderArguments& args, std::ostream& out) {
       *env, policy, episodes, std::uint64_t(seed), reset_rejection, settings, args.out, [&] {
         if (scripted) scripted->reset();
       });
-  std::string files;
-  for (const std::string& file : experiments::camera_video_paths(args.out, settings.cameras))
-    files += (files.empty() ? "" : ", ") + file;
   char counts[128];
   std::snprintf(counts, sizeof counts, " (%d episodes, %d frames%s, success_rate %.4f)\n", episodes,
                 episodes * (env->spec().max_episode_steps + 1),
                 settings.cameras.size() > 1 ? " each" : "", success);
-  out << "wrote " << files << counts;
+  out << "wrote " << experiments::camera_video_list(args.out, settings.cameras) << counts;
   return 0;
 }
 

@@ -1,7 +1,7 @@
 // Tests of experiments/episode_video: the caption changes frames only inside its box and shows
 // the frame's task, episode, step and success; several cameras see one simulation (one policy
 // call per step, each camera's frames equal to a run with that camera alone); one MP4 per
-// camera, named after it; bad camera lists and failures leave no file.
+// camera, named after it; bad camera lists and failures leave no file and keep earlier videos.
 
 #include "experiments/episode_video.h"
 
@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -199,6 +201,27 @@ TEST_F(EpisodeVideoTest, BadCameraListsAndFailuresLeaveNoFile) {
   EXPECT_THROW(record_episode_video(*env_, failing, 1, kSeed, std::nullopt, settings, path),
                std::runtime_error);
   EXPECT_TRUE(files().empty());
+}
+
+TEST_F(EpisodeVideoTest, AFailureLeavesEarlierVideosAsTheyWere) {
+  const fs::path first = folder_ / "episode.mp4";
+  const fs::path second = folder_ / "episode-top.mp4";
+  for (const fs::path& old : {first, second})
+    std::ofstream(old) << "old " << old.filename().string();
+  VideoSettings settings = small_settings();
+  settings.cameras = {"default", "top"};
+  const VideoPolicy failing = [this](const rl::GoalObservation&, Eigen::Ref<Eigen::VectorXd>) {
+    if (++policy_calls_ == 20) throw std::runtime_error("policy failed");
+  };
+  EXPECT_THROW(
+      record_episode_video(*env_, failing, 1, kSeed, std::nullopt, settings, first.string()),
+      std::runtime_error);
+  EXPECT_EQ(files(), (std::vector<std::string>{"episode-top.mp4", "episode.mp4"}));
+  for (const fs::path& old : {first, second}) {
+    std::ifstream file(old);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(file), {}),
+              "old " + old.filename().string());
+  }
 }
 
 }  // namespace

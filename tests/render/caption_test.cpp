@@ -163,6 +163,23 @@ TEST(Caption, ClipsAtTheImageEdges) {
   EXPECT_EQ(untouched.rgb, original.rgb);
 }
 
+TEST(Caption, AHugePaddingDarkensTheImageAndDrawsNoText) {
+  // margin + padding beyond int: the text starts far outside the image (no overflow to the left).
+  const Image original = ramp_image();
+  Image image = original;
+  CaptionStyle style;
+  style.padding = 2147483647 - 1;
+  const PixelRect box = draw_caption(image, "Ag", style);
+  EXPECT_EQ(box.x, style.margin);
+  EXPECT_EQ(box.x + box.width, kWidth);
+  EXPECT_EQ(box.y + box.height, kHeight);
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x)
+      if (box.contains(x, y)) {
+        ASSERT_TRUE(is_darkened(image, original, x, y, style.box_opacity)) << x << "," << y;
+      }
+}
+
 TEST(Caption, StyleForAFrameSize) {
   EXPECT_EQ(CaptionStyle::for_image_size(64, 48).scale, 1);
   EXPECT_EQ(CaptionStyle::for_image_size(320, 240).scale, 1);
