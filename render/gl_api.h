@@ -63,6 +63,7 @@ namespace nsr::render {
   X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                         \
   X(PFNGLTEXPARAMETERIPROC, TexParameteri)                                   \
   X(PFNGLUNIFORM1IPROC, Uniform1i)                                           \
+  X(PFNGLUNIFORM2FVPROC, Uniform2fv)                                         \
   X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                         \
   X(PFNGLUNIFORM4FVPROC, Uniform4fv)                                         \
   X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv)                             \

@@ -25,11 +25,17 @@ namespace {
 // Settings
 // ---------------------------------------------------------------------------------------------
 
-// Texels per side of the shadow map. The light's frustum is fitted to the shadow casters' bounds
-// in light space (the robot, table and object, not the floor), so 512 texels give about the
-// density 1024 gave over the whole scene, at a quarter of the clear and fill cost (the largest
-// fixed cost per frame on llvmpipe).
-constexpr int kShadowMapSize = 512;
+// Texels per side of the shadow map for a width x height image: the power of two at or above
+// 0.8 x the larger side, within [128, 1024] (512 at 640x480, 128 at 84x84). The light's frustum
+// is fitted to the shadow casters' bounds in light space (the robot, table and object, not the
+// floor), so 512 texels give about the density 1024 gave over the whole scene. The map's clear
+// and fill are the largest fixed cost of a small frame on llvmpipe.
+int shadow_map_size(int width, int height) {
+  const int wanted = static_cast<int>(0.8 * std::max(width, height));
+  int size = 128;
+  while (size < wanted && size < 1024) size *= 2;
+  return size;
+}
 // Tessellation of the primitives. The sphere is the goal marker, a few pixels to a few dozen
 // across: 400 triangles keep it round (each triangle costs llvmpipe set-up time in both passes).
 constexpr int kSphereSlices = 20;  // around z
@@ -72,9 +78,8 @@ void main() {
 }
 )";
 // Per-fragment work dominates the frame on llvmpipe, so the shader is kept lean: the base colour
-// arrives already linear (converted once per visual on the CPU), the shadow map's texel size is a constant (SHADOW_MAP_SIZE, defined by
-// lit_fragment_source()), and the PCF is four bilinear comparison
-// taps on a 2x2 grid one texel apart (each tap blends 2x2 texels, so the kernel still spans
+// arrives already linear (converted once per visual on the CPU), and the PCF is four bilinear
+// comparison taps on a 2x2 grid one texel apart (each tap blends 2x2 texels, so the kernel still spans
 // the 3x3 texels of the former nine taps, with smoother weights).
 constexpr const char* kLitFragment = R"(
 in vec3 world_position;
@@ -84,12 +89,13 @@ flat in vec3 linear_colour;
 uniform vec3 light_direction;
 uniform vec3 eye;
 uniform sampler2DShadow shadow_map;
+uniform vec2 shadow_half_texel;  // half a shadow-map texel in texture coordinates
 out vec4 fragment;
 float lit_fraction(float n_dot_l) {
   vec3 p = light_position.xyz / light_position.w * 0.5 + 0.5;
   if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;
   float z = p.z - mix(0.0015, 0.0004, n_dot_l);
-  vec2 d = vec2(0.5 / float(SHADOW_MAP_SIZE));
+  vec2 d = shadow_half_texel;
   return 0.25 * (texture(shadow_map, vec3(p.x - d.x, p.y - d.y, z)) +
                  texture(shadow_map, vec3(p.x + d.x, p.y - d.y, z)) +
                  texture(shadow_map, vec3(p.x - d.x, p.y + d.y, z)) +
@@ -110,11 +116,8 @@ void main() {
 }
 )";
 
-// The lit fragment shader's full source, with the shadow map's size as a constant.
-std::string lit_fragment_source() {
-  return "#version 330 core\n#define SHADOW_MAP_SIZE " + std::to_string(kShadowMapSize) + "\n" +
-         kLitFragment;
-}
+// The lit fragment shader's full source.
+std::string lit_fragment_source() { return std::string("#version 330 core\n") + kLitFragment; }
 
 // ---------------------------------------------------------------------------------------------
 // Geometry
@@ -370,7 +373,9 @@ struct SceneRenderer::Resources {
   std::vector<unsigned> frame_indices;
   std::vector<Draw> draws;            // the frame's visuals (reused between frames)
   std::vector<Draw*> lit_order;       // the same, front to back, the floor last
+  GLint shadow_half_texel = -1;
   GLuint shadow_fbo = 0, shadow_texture = 0;
+  int shadow_size = 0;  // texels per side of the current shadow map
   GLuint frame_fbo = 0, frame_colour = 0, frame_depth = 0;  // the lit frame
   int width = 0, height = 0;                                // of the current frame framebuffer
   std::vector<std::uint8_t> readback;                       // its RGBA rows, bottom row first
@@ -390,6 +395,7 @@ SceneRenderer::SceneRenderer()
   r.light_direction = gl.GetUniformLocation(r.lit_program, "light_direction");
   r.eye = gl.GetUniformLocation(r.lit_program, "eye");
   r.shadow_map = gl.GetUniformLocation(r.lit_program, "shadow_map");
+  r.shadow_half_texel = gl.GetUniformLocation(r.lit_program, "shadow_half_texel");
   r.box = make_mesh(unit_box());
   r.cylinder = make_mesh(unit_cylinder());
   r.sphere = make_mesh(unit_sphere());
@@ -411,24 +417,6 @@ SceneRenderer::SceneRenderer()
   gl.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_renderbuffer);
   max_size_ = std::min(16384, static_cast<int>(max_renderbuffer));
 
-  // The shadow map: a depth texture compared in the shader (hardware PCF).
-  gl.GenTextures(1, &r.shadow_texture);
-  gl.BindTexture(GL_TEXTURE_2D, r.shadow_texture);
-  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, kShadowMapSize, kShadowMapSize, 0,
-                GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-  gl.GenFramebuffers(1, &r.shadow_fbo);
-  gl.BindFramebuffer(GL_FRAMEBUFFER, r.shadow_fbo);
-  gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, r.shadow_texture, 0);
-  gl.DrawBuffer(GL_NONE);
-  gl.ReadBuffer(GL_NONE);
-  check_framebuffer(gl, GL_FRAMEBUFFER, "shadow map");
-  gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
 SceneRenderer::~SceneRenderer() = default;  // destroying the context frees its GL objects
@@ -449,6 +437,33 @@ void SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& cam
   context_->make_current();
   const GlApi& gl = context_->gl();
   Resources& r = *resources_;
+
+  // The shadow map for this size: a depth texture compared in the shader (hardware PCF).
+  const int shadow_size = shadow_map_size(width, height);
+  if (shadow_size != r.shadow_size) {
+    if (r.shadow_fbo) {
+      gl.DeleteFramebuffers(1, &r.shadow_fbo);
+      gl.DeleteTextures(1, &r.shadow_texture);
+    }
+    gl.GenTextures(1, &r.shadow_texture);
+    gl.BindTexture(GL_TEXTURE_2D, r.shadow_texture);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, shadow_size, shadow_size, 0,
+                  GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    gl.GenFramebuffers(1, &r.shadow_fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, r.shadow_fbo);
+    gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, r.shadow_texture,
+                            0);
+    gl.DrawBuffer(GL_NONE);
+    gl.ReadBuffer(GL_NONE);
+    check_framebuffer(gl, GL_FRAMEBUFFER, "shadow map");
+    r.shadow_size = shadow_size;
+  }
 
   // The frame's framebuffer (colour and depth) at this size.
   if (width != r.width || height != r.height) {
@@ -634,7 +649,7 @@ void SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& cam
 
   // Pass 1: depth from the light.
   gl.BindFramebuffer(GL_FRAMEBUFFER, r.shadow_fbo);
-  gl.Viewport(0, 0, kShadowMapSize, kShadowMapSize);
+  gl.Viewport(0, 0, shadow_size, shadow_size);
   gl.Clear(GL_DEPTH_BUFFER_BIT);
   gl.Enable(GL_POLYGON_OFFSET_FILL);
   gl.PolygonOffset(1.5f, 2.0f);
@@ -664,6 +679,9 @@ void SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& cam
   gl.ActiveTexture(GL_TEXTURE0);
   gl.BindTexture(GL_TEXTURE_2D, r.shadow_texture);
   gl.Uniform1i(r.shadow_map, 0);
+  const float half_texel = 0.5f / static_cast<float>(shadow_size);
+  const float shadow_half_texel[2] = {half_texel, half_texel};
+  gl.Uniform2fv(r.shadow_half_texel, 1, shadow_half_texel);
   if (lit_index_count > 0)
     gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(lit_index_count), GL_UNSIGNED_INT, nullptr);
   gl.BindVertexArray(0);
