@@ -115,11 +115,12 @@ void PhysicsWorld::step(int substeps) {
 
 BodyHandle PhysicsWorld::add_rigid_body(std::unique_ptr<btCollisionShape> shape,
                                         const Eigen::Isometry3d& X_WB, double mass_kg,
-                                        const Eigen::Vector3d& principal_inertia,
                                         const SurfaceProperties& surface) {
   btCollisionShape* owned = own_shape(std::move(shape));
-  btRigidBody::btRigidBodyConstructionInfo info(mass_kg, nullptr, owned,
-                                                to_bullet(principal_inertia));
+  // Bullet's solid-shape inertia (for boxes and cylinders MuJoCo's; the margin is not counted).
+  btVector3 inertia(0, 0, 0);
+  if (mass_kg > 0) owned->calculateLocalInertia(mass_kg, inertia);
+  btRigidBody::btRigidBodyConstructionInfo info(mass_kg, nullptr, owned, inertia);
   info.m_startWorldTransform = to_bullet(X_WB);
   info.m_linearDamping = 0.0;
   info.m_angularDamping = 0.0;
@@ -146,7 +147,7 @@ BodyHandle PhysicsWorld::add_static_box(const Eigen::Vector3d& p_WB,
   box->setMargin(0.0);
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.translation() = p_WB;
-  return add_rigid_body(std::move(box), X_WB, 0.0, Eigen::Vector3d::Zero(), surface);
+  return add_rigid_body(std::move(box), X_WB, 0.0, surface);
 }
 
 BodyHandle PhysicsWorld::add_free_box(const Eigen::Isometry3d& X_WB,
@@ -154,12 +155,7 @@ BodyHandle PhysicsWorld::add_free_box(const Eigen::Isometry3d& X_WB,
                                       const SurfaceProperties& surface) {
   auto box = std::make_unique<btBoxShape>(to_bullet(half_extents_m));
   box->setMargin(0.001);
-  // The solid box's inertia, as MuJoCo computes a geom's (Bullet's would include the margin).
-  const Eigen::Vector3d size2 = (2.0 * half_extents_m).cwiseAbs2();
-  const Eigen::Vector3d inertia = mass_kg / 12.0 *
-                                  Eigen::Vector3d(size2.y() + size2.z(), size2.x() + size2.z(),
-                                                  size2.x() + size2.y());
-  return add_rigid_body(std::move(box), X_WB, mass_kg, inertia, surface);
+  return add_rigid_body(std::move(box), X_WB, mass_kg, surface);
 }
 
 BodyHandle PhysicsWorld::add_free_cylinder(const Eigen::Isometry3d& X_WB, double radius_m,
@@ -167,12 +163,7 @@ BodyHandle PhysicsWorld::add_free_cylinder(const Eigen::Isometry3d& X_WB, double
                                            const SurfaceProperties& surface) {
   auto cylinder = std::make_unique<btCylinderShapeZ>(btVector3(radius_m, radius_m, half_height_m));
   cylinder->setMargin(0.001);
-  // The solid cylinder's inertia, as MuJoCo computes a geom's (Bullet's would include the margin).
-  const double r2 = radius_m * radius_m;
-  const double length2 = 4.0 * half_height_m * half_height_m;
-  const double across = mass_kg * (3.0 * r2 + length2) / 12.0;
-  const Eigen::Vector3d inertia(across, across, 0.5 * mass_kg * r2);
-  return add_rigid_body(std::move(cylinder), X_WB, mass_kg, inertia, surface);
+  return add_rigid_body(std::move(cylinder), X_WB, mass_kg, surface);
 }
 
 Eigen::Isometry3d PhysicsWorld::body_pose(BodyHandle body) const {

@@ -130,10 +130,8 @@ class PhysicsWorld {
   void remove_substep_listener(SubstepListener* listener);
 
  private:
-  // A body with its principal inertia about its centre of mass (zero mass: static).
   BodyHandle add_rigid_body(std::unique_ptr<btCollisionShape> shape, const Eigen::Isometry3d& X_WB,
-                            double mass_kg, const Eigen::Vector3d& principal_inertia,
-                            const SurfaceProperties& surface);
+                            double mass_kg, const SurfaceProperties& surface);
 
   WorldSettings settings_;
   std::unique_ptr<BulletWorldParts> parts_;

@@ -22,6 +22,7 @@
 #include "render/video_encoder.h"
 #include "sim/fetch_env.h"
 #include "sim/scripted_policy.h"
+#include "tests/experiments/scratch_folder.h"
 
 namespace nsr::experiments {
 namespace {
@@ -38,11 +39,7 @@ class EpisodeVideoTest : public ::testing::Test {
   void SetUp() override {
     env_ = sim::make_fetch_env("FetchReach");
     scripted_ = sim::make_scripted_policy(env_->config().kind);
-    folder_ = fs::temp_directory_path() /
-              ("nsr_episode_video_test_" + std::to_string(getpid()) + "_" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
+    folder_ = nsr::test_support::fresh_test_folder("nsr_episode_video_test");
   }
   // Removes the folder.
   void TearDown() override { fs::remove_all(folder_); }

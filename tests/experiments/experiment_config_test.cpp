@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "rl/trainer_settings.h"
+#include "tests/experiments/scratch_folder.h"
 
 namespace nsr::experiments {
 namespace {
@@ -29,11 +30,7 @@ class ExperimentConfigTest : public ::testing::Test {
  protected:
   // Creates <temp>/nsr_experiment_config_test_<pid>_<test name>/.
   void SetUp() override {
-    const std::string test_name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    folder_ = fs::temp_directory_path() /
-              ("nsr_experiment_config_test_" + std::to_string(::getpid()) + "_" + test_name);
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
+    folder_ = nsr::test_support::fresh_test_folder("nsr_experiment_config_test");
   }
   // Removes the folder.
   void TearDown() override {

@@ -2,6 +2,7 @@
 // and a partial last line dropped), header and row errors naming the file, and read().
 
 #include "experiments/progress_log.h"
+#include "tests/experiments/scratch_folder.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -75,11 +76,7 @@ std::string runtime_error_of(Action action) {
 class ProgressLogTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    folder_ = std::filesystem::temp_directory_path() /
-              ("progress_log_test_" + std::to_string(::getpid()) + "_" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(folder_);
-    std::filesystem::create_directories(folder_);
+    folder_ = nsr::test_support::fresh_test_folder("progress_log_test");
     path_ = folder_ / "progress.csv";
   }
   void TearDown() override { std::filesystem::remove_all(folder_); }

@@ -12,6 +12,7 @@
 
 #include "render/video_encoder.h"
 #include "tests/experiments/run_in_process.h"
+#include "tests/experiments/scratch_folder.h"
 
 namespace nsr::cli {
 namespace {
@@ -46,11 +47,7 @@ class RenderCommandTest : public ::testing::Test {
  protected:
   // Makes the folder, named after the test.
   void SetUp() override {
-    folder_ = fs::temp_directory_path() /
-              ("nsr_render_test_" + std::to_string(getpid()) + "_" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
+    folder_ = nsr::test_support::fresh_test_folder("nsr_render_test");
   }
   // Removes the folder.
   void TearDown() override { fs::remove_all(folder_); }

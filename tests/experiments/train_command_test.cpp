@@ -19,6 +19,7 @@
 #include "experiments/tensorboard_writer.h"
 #include "render/video_encoder.h"
 #include "tests/experiments/run_in_process.h"
+#include "tests/experiments/scratch_folder.h"
 
 namespace nsr::cli {
 namespace {
@@ -30,11 +31,7 @@ using test_support::run;
 class TrainCommandTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    folder_ = fs::temp_directory_path() /
-              ("nsr_train_command_test_" + std::to_string(getpid()) + "_" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(folder_);
-    fs::create_directories(folder_);
+    folder_ = nsr::test_support::fresh_test_folder("nsr_train_command_test");
   }
   void TearDown() override { fs::remove_all(folder_); }
 
