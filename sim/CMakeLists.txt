@@ -1,6 +1,7 @@
 # nsr_sim: URDF -> Bullet multibody, the world, end-effector control and the Fetch tasks.
 add_library(nsr_sim
   collision_filter.cpp
+  contact_material.cpp
   fetch_env.cpp
   fetch_robot.cpp
   fetch_task.cpp
@@ -8,6 +9,7 @@ add_library(nsr_sim
   joint_damping_forces.cpp
   joint_spring_damper_constraint.cpp
   mesh_library.cpp
+  mujoco_contact_solver.cpp
   physics_world.cpp
   pick_and_place_policy.cpp
   push_policy.cpp

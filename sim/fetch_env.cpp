@@ -20,8 +20,6 @@ constexpr double kPuckHalfHeight_m = 0.02;
 constexpr double kObjectJointDamping = 0.01;  // the free joint's (N s/m, N m s/rad)
 constexpr double kMinObjectGripDistance_m = 0.1;
 constexpr double kMaxGoalHeightAboveTable_m = 0.45;
-constexpr double kTableContactStiffness_N_m = 2e6;
-constexpr double kTableContactDamping_N_s_m = 7000;
 const Eigen::Vector4d kTableColour{0.93, 0.93, 0.93, 1.0};
 const Eigen::Vector4d kFloorColour{0.2, 0.2, 0.2, 1.0};
 const Eigen::Vector4d kObjectColour{0.2, 0.2, 0.2, 1.0};
@@ -122,21 +120,24 @@ void FetchEnv::build_scene(const std::string& urdf_path) {
   WorldSettings settings;
   settings.timestep_s = kTimestep_s;
   world_ = std::make_unique<PhysicsWorld>(settings);
-  world_->add_ground_plane(0.0);
+  // Every contact is MuJoCo's soft pyramid (sim/mujoco_contact_solver.h); the floor, table and
+  // object have MuJoCo's default solref/solimp and their MJCF friction.
+  SurfaceProperties floor_surface;
+  floor_surface.mujoco_contact = ContactMaterial{};
+  world_->add_ground_plane(0.0, floor_surface);
   const TableGeometry table = table_of(config_.kind);
   SurfaceProperties table_surface;
   table_surface.sliding_friction = table.friction;
-  // MuJoCo's contacts are soft: the setup presses the fingertips 4.9 mm into the table (grip z
-  // 0.4136). A compliant table (2e6 N/m, 7000 N s/m) yields the same under the weld's push,
-  // while a 2 kg object on it sinks 0.01 mm (docs/physics.md).
-  table_surface.contact_stiffness = kTableContactStiffness_N_m;
-  table_surface.contact_damping = kTableContactDamping_N_s_m;
+  table_surface.mujoco_contact = ContactMaterial{};
+  table_surface.mujoco_contact->friction[0] = table.friction;
   const BodyHandle table_body =
       world_->add_static_box(table.centre, table.half_extents, table_surface);
 
   if (config_.has_object) {
     SurfaceProperties object_surface;
     object_surface.sliding_friction = config_.kind == FetchTaskKind::kSlide ? 0.1 : 1.0;
+    object_surface.mujoco_contact = ContactMaterial{};
+    object_surface.mujoco_contact->friction[0] = object_surface.sliding_friction;
     const Eigen::Isometry3d X_WO = object_start_pose(config_.kind);
     object_ = config_.kind == FetchTaskKind::kSlide
                   ? world_->add_free_cylinder(X_WO, kPuckRadius_m, kPuckHalfHeight_m,
@@ -169,11 +170,7 @@ void FetchEnv::build_scene(const std::string& urdf_path) {
 }
 
 void FetchEnv::run_setup(const std::optional<Eigen::Vector2d>& p_WTarget_xy) {
-  // Targets below the table are approached from above (see FetchRobot::setup): gripper_link
-  // 1 cm above where the fingertips (0.0385 m below it) touch the table top.
-  const TableGeometry table = table_of(config_.kind);
-  const double table_top = table.centre.z() + table.half_extents.z();
-  robot_->setup(config_.gripper_extra_height_m, table_top + 0.0385 + 0.01, p_WTarget_xy);
+  robot_->setup(config_.gripper_extra_height_m, p_WTarget_xy);
 }
 
 void FetchEnv::start_gripper_at(const Eigen::Vector2d& p_WGrip_xy) {

@@ -29,7 +29,7 @@ struct ResetOverrides {
   std::optional<Eigen::Vector3d> goal;
   // Start the episode with the grip site at this xy (m), e.g. where another simulator's setup
   // left it: the benchmark's setup pull is run again from the pre-setup joint state towards this
-  // xy (z and the approach from above as the benchmark's own setup). Only the start of this
+  // xy (z as the benchmark's own setup). Only the start of this
   // episode changes: the object and the goal are sampled as without it (same draws, centred on
   // initial_gripper_position()), and the next reset without it starts from the normal setup.
   std::optional<Eigen::Vector2d> gripper_xy;

@@ -27,6 +27,12 @@ constexpr SoftConstraintParameters kWeldParameters{0.02, 1.0, 0.9, 0.95, 0.001, 
 // Sliding friction 1 everywhere on the robot; the fingers add torsional friction 0.05 m.
 constexpr double kRobotFriction = 1.0;
 constexpr double kFingerTorsionalFriction = 0.05;
+// MuJoCo's invweight0 of the benchmark's fingers (1/kg, measured with MuJoCo 2.2.2 on the
+// Gymnasium-Robotics Fetch scene): their slide joints carry an armature of 100, which the
+// simulation's fingers do not (docs/physics.md), so the value computed from Bullet's mass matrix
+// (0.14) would make their contacts 2.5 times as soft as MuJoCo's.
+constexpr double kBenchmarkRightFingerInverseWeight = 0.0567499102;
+constexpr double kBenchmarkLeftFingerInverseWeight = 0.056724568;
 // The MJCF's finger mass properties.
 constexpr double kBenchmarkFingerMass_kg = 4.0;
 constexpr double kBenchmarkFingerInertia_kg_m2 = 0.1;
@@ -60,12 +66,17 @@ UrdfLoadOptions fetch_load_options(const FetchRobotOptions& options) {
   finger_inertial.I_C = kBenchmarkFingerInertia_kg_m2 * Eigen::Matrix3d::Identity();
   load.inertial_overrides["r_gripper_finger_link"] = finger_inertial;
   load.inertial_overrides["l_gripper_finger_link"] = finger_inertial;
+  // Contacts: MuJoCo's soft pyramids with the robot's solref/solimp (the fingers condim 4).
   load.default_surface.sliding_friction = kRobotFriction;
+  load.default_surface.mujoco_contact = mujoco_robot_geom_material();
   SurfaceProperties finger;
   finger.sliding_friction = kRobotFriction;
   finger.torsional_friction_m = kFingerTorsionalFriction;
+  finger.mujoco_contact = mujoco_finger_geom_material();
   load.link_surfaces["r_gripper_finger_link"] = finger;
   load.link_surfaces["l_gripper_finger_link"] = finger;
+  load.contact_inverse_weights["r_gripper_finger_link"] = kBenchmarkRightFingerInverseWeight;
+  load.contact_inverse_weights["l_gripper_finger_link"] = kBenchmarkLeftFingerInverseWeight;
   return load;
 }
 
@@ -203,26 +214,16 @@ void FetchRobot::restore(const JointState& state) {
 // Control
 // ---------------------------------------------------------------------------------------------
 
-void FetchRobot::setup(double gripper_extra_height_m, std::optional<double> approach_height_m,
+void FetchRobot::setup(double gripper_extra_height_m,
                        const std::optional<Eigen::Vector2d>& p_WTarget_xy) {
+  // The benchmark's _env_setup: the weld pulls the grip straight to its target for 10 env steps.
   Eigen::Vector3d p_WT =
       p_WGrip() + Eigen::Vector3d(-0.498, 0.005, -0.431 + gripper_extra_height_m);
   if (p_WTarget_xy) p_WT.head<2>() = *p_WTarget_xy;
-  const Eigen::Isometry3d X_WT = downward_target(p_WT);
   if (finger_drive_)
     for (int f = 0; f < 2; ++f) finger_drive_->drive(f).target_position = 0.0;
-  const int substeps = 10 * kSubstepsPerEnvStep;
-  int approach_substeps = 0;
-  if (approach_height_m && X_WT.translation().z() < *approach_height_m) {
-    // First arrive above the target, then press down onto it (see the header).
-    Eigen::Isometry3d X_WAbove = X_WT;
-    X_WAbove.translation().z() = *approach_height_m;
-    weld_->set_target(X_WAbove);
-    approach_substeps = substeps / 2;
-    world_.step(approach_substeps);
-  }
-  weld_->set_target(X_WT);
-  world_.step(substeps - approach_substeps);
+  weld_->set_target(downward_target(p_WT));
+  world_.step(10 * kSubstepsPerEnvStep);
 }
 
 void FetchRobot::set_action(const Eigen::Vector4d& action) {

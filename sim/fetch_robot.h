@@ -99,19 +99,14 @@ class FetchRobot {
 
   // ------------------------------------------------------------------ control
   // The benchmark's setup: the weld target is set to grip + (-0.498, 0.005, -0.431 + h) with the
-  // gripper pointing down, and 200 physics substeps pull the arm there.
+  // gripper pointing down, and 200 physics substeps pull the arm straight there. Push and Slide
+  // set their target 6 cm into the table: the fingers land on it and slide on towards the target
+  // under MuJoCo's soft contacts, ending where MuJoCo's do (docs/physics.md).
   //
-  // With `approach_height_m` (gripper_link z), a target below it is approached from above: 100
-  // substeps to the target raised to that height, then 100 to the target. Push and Slide set
-  // their target 6 cm into the table. Pulled straight there, the fingers land 6 cm short and
-  // Bullet's hard friction holds them (the tangential pull is about the normal one, mu = 1);
-  // MuJoCo's soft contacts let them slide to within 6 mm of the target. Approaching from above
-  // reproduces MuJoCo's end state (initial_gripper_xpos within a few mm).
-  //
-  // With `p_WTarget_xy` (world xy, m), the target's xy is replaced by it; its z, orientation and
-  // the approach from above stay the benchmark's. FetchEnv's gripper_xy reset override runs this
-  // from the pre-setup state; the grip ends within 0.4 mm of p_WTarget_xy in xy.
-  void setup(double gripper_extra_height_m, std::optional<double> approach_height_m = {},
+  // With `p_WTarget_xy` (world xy, m), the target's xy is replaced by it; its z and orientation
+  // stay the benchmark's. FetchEnv's gripper_xy reset override runs this from the pre-setup
+  // state.
+  void setup(double gripper_extra_height_m,
              const std::optional<Eigen::Vector2d>& p_WTarget_xy = {});
   // Sets the controls for one env step from a 4-D action (clipped to [-1, 1]): the weld target
   // is re-anchored at the gripper's current pose plus 0.05 m * a[0:3], with the fixed downward

@@ -17,6 +17,7 @@
 
 #include "sim/bullet_conversions.h"
 #include "sim/collision_filter.h"
+#include "sim/mujoco_contact_solver.h"
 
 namespace nsr::sim {
 
@@ -28,7 +29,7 @@ struct BulletWorldParts {
   btDefaultCollisionConfiguration configuration;
   btCollisionDispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
-  btMultiBodyConstraintSolver solver;
+  MujocoContactSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
   CollisionFilter filter;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
@@ -53,8 +54,6 @@ void apply_surface(btCollisionObject& object, const SurfaceProperties& surface) 
   object.setSpinningFriction(surface.torsional_friction_m);
   object.setRollingFriction(surface.rolling_friction_m);
   object.setRestitution(surface.restitution);
-  if (surface.contact_stiffness > 0)
-    object.setContactStiffnessAndDamping(surface.contact_stiffness, surface.contact_damping);
 }
 
 }  // namespace
@@ -102,6 +101,7 @@ PhysicsWorld::~PhysicsWorld() {
 void PhysicsWorld::step(int substeps) {
   for (int i = 0; i < substeps; ++i) {
     for (SubstepListener* listener : listeners_) listener->before_substep(settings_.timestep_s);
+    parts_->solver.remember_start_velocities(parts_->world);
     // maxSubSteps = 0: exactly one internal step of timestep_s, no interpolation.
     parts_->world.stepSimulation(settings_.timestep_s, 0, settings_.timestep_s);
     time_s_ += settings_.timestep_s;
@@ -115,7 +115,7 @@ void PhysicsWorld::step(int substeps) {
 
 BodyHandle PhysicsWorld::add_rigid_body(std::unique_ptr<btCollisionShape> shape,
                                         const Eigen::Isometry3d& X_WB, double mass_kg,
-                                        const SurfaceProperties& surface) {
+                                        const SurfaceProperties& surface, bool mujoco_box) {
   btCollisionShape* owned = own_shape(std::move(shape));
   // Bullet's solid-shape inertia (for boxes and cylinders MuJoCo's; the margin is not counted).
   btVector3 inertia(0, 0, 0);
@@ -126,6 +126,10 @@ BodyHandle PhysicsWorld::add_rigid_body(std::unique_ptr<btCollisionShape> shape,
   info.m_angularDamping = 0.0;
   auto body = std::make_unique<btRigidBody>(info);
   apply_surface(*body, surface);
+  if (surface.mujoco_contact)
+    parts_->solver.set_contact_body(
+        body.get(),
+        ContactBody{{*surface.mujoco_contact, mass_kg > 0 ? 1.0 / mass_kg : 0.0, mujoco_box}, {}});
   if (mass_kg > 0) body->setActivationState(DISABLE_DEACTIVATION);
   parts_->world.addRigidBody(body.get());
   parts_->bodies.push_back(std::move(body));
@@ -136,8 +140,11 @@ BodyHandle PhysicsWorld::add_ground_plane(double height_m, const SurfaceProperti
   // A 100 m x 100 m slab rather than Bullet's infinite plane: the plane's infinite bounding box
   // overlaps every body in the broadphase, so each substep would test every link against it.
   const Eigen::Vector3d half_extents(50.0, 50.0, 0.5);
-  return add_static_box(Eigen::Vector3d(0.0, 0.0, height_m - half_extents.z()), half_extents,
-                        surface);
+  auto box = std::make_unique<btBoxShape>(to_bullet(half_extents));
+  box->setMargin(0.0);
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() = Eigen::Vector3d(0.0, 0.0, height_m - half_extents.z());
+  return add_rigid_body(std::move(box), X_WB, 0.0, surface, /*mujoco_box=*/false);  // a plane
 }
 
 BodyHandle PhysicsWorld::add_static_box(const Eigen::Vector3d& p_WB,
@@ -147,7 +154,7 @@ BodyHandle PhysicsWorld::add_static_box(const Eigen::Vector3d& p_WB,
   box->setMargin(0.0);
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.translation() = p_WB;
-  return add_rigid_body(std::move(box), X_WB, 0.0, surface);
+  return add_rigid_body(std::move(box), X_WB, 0.0, surface, /*mujoco_box=*/true);
 }
 
 BodyHandle PhysicsWorld::add_free_box(const Eigen::Isometry3d& X_WB,
@@ -155,7 +162,7 @@ BodyHandle PhysicsWorld::add_free_box(const Eigen::Isometry3d& X_WB,
                                       const SurfaceProperties& surface) {
   auto box = std::make_unique<btBoxShape>(to_bullet(half_extents_m));
   box->setMargin(0.001);
-  return add_rigid_body(std::move(box), X_WB, mass_kg, surface);
+  return add_rigid_body(std::move(box), X_WB, mass_kg, surface, /*mujoco_box=*/true);
 }
 
 BodyHandle PhysicsWorld::add_free_cylinder(const Eigen::Isometry3d& X_WB, double radius_m,
@@ -163,7 +170,7 @@ BodyHandle PhysicsWorld::add_free_cylinder(const Eigen::Isometry3d& X_WB, double
                                            const SurfaceProperties& surface) {
   auto cylinder = std::make_unique<btCylinderShapeZ>(btVector3(radius_m, radius_m, half_height_m));
   cylinder->setMargin(0.001);
-  return add_rigid_body(std::move(cylinder), X_WB, mass_kg, surface);
+  return add_rigid_body(std::move(cylinder), X_WB, mass_kg, surface, /*mujoco_box=*/false);
 }
 
 Eigen::Isometry3d PhysicsWorld::body_pose(BodyHandle body) const {
@@ -206,6 +213,7 @@ void PhysicsWorld::exclude_collision_pair(const btCollisionObject* a, const btCo
 
 void PhysicsWorld::forget_collision_object(const btCollisionObject* object) {
   parts_->filter.forget(object);
+  parts_->solver.forget_contact_body(object);
 }
 
 void PhysicsWorld::reset_collision_state() {
@@ -229,6 +237,7 @@ void PhysicsWorld::reset_collision_state() {
       world.removeCollisionObject(it->object);
   }
   parts_->broadphase.resetPool(&parts_->dispatcher);  // empty now: back to its initial state
+  parts_->solver.clear_warm_start();
   for (const Entry& entry : entries) {
     if (btRigidBody* body = btRigidBody::upcast(entry.object))
       world.addRigidBody(body, entry.group, entry.mask);
@@ -244,6 +253,12 @@ int PhysicsWorld::contact_point_count() const {
     count += dispatcher.getManifoldByIndexInternal(i)->getNumContacts();
   return count;
 }
+
+void PhysicsWorld::set_mujoco_contact(const btCollisionObject* object, const ContactBody& body) {
+  parts_->solver.set_contact_body(object, body);
+}
+
+const MujocoContactSolver& PhysicsWorld::contact_solver() const { return parts_->solver; }
 
 // ---------------------------------------------------------------------------------------------
 // Raw access

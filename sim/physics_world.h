@@ -5,8 +5,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "sim/contact_material.h"
 
 class btMultiBodyDynamicsWorld;
 class btCollisionObject;
@@ -17,6 +20,8 @@ class btMultiBodyConstraint;
 namespace nsr::sim {
 
 class CollisionFilter;
+class MujocoContactSolver;
+struct ContactBody;
 struct BulletWorldParts;
 
 // ---------------------------------------------------------------------------------------------
@@ -44,10 +49,10 @@ struct SurfaceProperties {
   double torsional_friction_m = 0.0;  // Bullet's spinning friction
   double rolling_friction_m = 0.0;
   double restitution = 0.0;
-  // Compliant contact: a spring (N/m) and damper (N s/m) along the normal instead of Bullet's
-  // rigid contact (0: rigid). See docs/physics.md for the table's.
-  double contact_stiffness = 0.0;
-  double contact_damping = 0.0;
+  // With a material, the body's contacts with every other body that has one are MuJoCo's soft
+  // pyramidal contacts (sim/mujoco_contact_solver.h) instead of Bullet's; the fields above are
+  // then unused for those contacts.
+  std::optional<ContactMaterial> mujoco_contact;
 };
 
 // Handle of a primitive body added to the world.
@@ -75,7 +80,8 @@ class PhysicsWorld {
   const WorldSettings& settings() const { return settings_; }
 
   // ------------------------------------------------------------------ bodies
-  // The floor: a static slab whose top is the plane z = height (100 m across).
+  // The floor: a static slab whose top is the plane z = height (100 m across; a plane for MuJoCo's
+  // contacts).
   BodyHandle add_ground_plane(double height_m, const SurfaceProperties& surface = {});
   // A static box (a table) with its centre at p_WB and the given half-extents.
   BodyHandle add_static_box(const Eigen::Vector3d& p_WB, const Eigen::Vector3d& half_extents_m,
@@ -107,6 +113,13 @@ class PhysicsWorld {
   // Number of contact points found in the last substep (for benchmarks).
   int contact_point_count() const;
 
+  // ------------------------------------------------------------------ MuJoCo's contacts
+  // Gives a collider MuJoCo's contacts (sim/mujoco_contact_solver.h). Bodies added with a
+  // SurfaceProperties that has a mujoco_contact material are registered already.
+  void set_mujoco_contact(const btCollisionObject* object, const ContactBody& body);
+  // The solver, with the last substep's MuJoCo contact counts.
+  const MujocoContactSolver& contact_solver() const;
+
   // ------------------------------------------------------------------ raw access for sim/
   btMultiBodyDynamicsWorld& bullet_world();
   // Keeps a shape alive as long as the world.
@@ -130,8 +143,9 @@ class PhysicsWorld {
   void remove_substep_listener(SubstepListener* listener);
 
  private:
+  // `mujoco_box`: the body is a box for MuJoCo's contacts (ContactGeom::box).
   BodyHandle add_rigid_body(std::unique_ptr<btCollisionShape> shape, const Eigen::Isometry3d& X_WB,
-                            double mass_kg, const SurfaceProperties& surface);
+                            double mass_kg, const SurfaceProperties& surface, bool mujoco_box);
 
   WorldSettings settings_;
   std::unique_ptr<BulletWorldParts> parts_;

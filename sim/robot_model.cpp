@@ -6,6 +6,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include <stdexcept>
+#include <vector>
 
 #include "sim/bullet_conversions.h"
 #include "sim/physics_world.h"
@@ -215,6 +216,28 @@ Eigen::Vector3d RobotModel::angular_velocity_W(int frame) const {
   return {project_velocity(link, p, btVector3(1, 0, 0), zero),
           project_velocity(link, p, btVector3(0, 1, 0), zero),
           project_velocity(link, p, btVector3(0, 0, 1), zero)};
+}
+
+Eigen::Vector2d RobotModel::mujoco_inverse_weight(int bullet_link, const Eigen::Vector3d& p_WP) {
+  // Bullet's M^-1 needs the articulated inertias, which a forward-dynamics pass of zero length
+  // computes without changing the state.
+  btMultiBody& body = *multibody_;
+  body.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_r_, scratch_v_,
+                                                            scratch_m_, false, false, false);
+  const int n = body.getNumDofs() + 6;
+  std::vector<btScalar> jacobian(n), delta(n);
+  const btVector3 zero(0, 0, 0);
+  const btVector3 p = to_bullet(p_WP);
+  Eigen::Vector2d weight = Eigen::Vector2d::Zero();
+  for (int row = 0; row < 6; ++row) {
+    const btVector3 direction(row % 3 == 0, row % 3 == 1, row % 3 == 2);
+    body.fillConstraintJacobianMultiDof(bullet_link, p, row >= 3 ? direction : zero,
+                                        row >= 3 ? zero : direction, jacobian.data(), scratch_r_,
+                                        scratch_v_, scratch_m_);
+    body.calcAccelerationDeltasMultiDof(jacobian.data(), delta.data(), scratch_r_, scratch_v_);
+    for (int i = 0; i < n; ++i) weight[row / 3] += jacobian[i] * delta[i] / 3.0;
+  }
+  return weight;
 }
 
 }  // namespace nsr::sim

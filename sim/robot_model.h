@@ -129,6 +129,9 @@ class RobotModel : public PhysicsWorld::SubstepListener {
   Eigen::Vector3d point_velocity_W(int frame, const Eigen::Vector3d& p_WP) const;
   // World angular velocity of the body carrying `frame`.
   Eigen::Vector3d angular_velocity_W(int frame) const;
+  // MuJoCo's invweight0 of a Bullet link at the point p_WP in the present configuration: the mean
+  // over the world axes of the diagonal of J M^-1 J^T, translation then rotation.
+  Eigen::Vector2d mujoco_inverse_weight(int bullet_link, const Eigen::Vector3d& p_WP);
 
   // ------------------------------------------------------------------ Bullet access for sim/
   btMultiBody& multibody() { return *multibody_; }

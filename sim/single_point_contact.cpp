@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "sim/bullet_conversions.h"
+#include "sim/contact_material.h"
 
 namespace nsr::sim {
 namespace {
@@ -48,14 +49,6 @@ void support(const void* object, const ccd_vec3_t* direction, ccd_vec3_t* result
 void centre(const void* object, ccd_vec3_t* result) {
   const ConvexShape& shape = *static_cast<const ConvexShape*>(object);
   for (int i = 0; i < 3; ++i) result->v[i] = shape.p_WS[i];
-}
-
-// MuJoCo's mju_makeFrame: two tangents for a contact normal.
-std::array<Eigen::Vector3d, 2> contact_tangents(const Eigen::Vector3d& normal) {
-  Eigen::Vector3d y = std::abs(normal.y()) < 0.5 ? Eigen::Vector3d::UnitY()
-                                                 : Eigen::Vector3d::UnitZ();
-  y = (y - normal * normal.dot(y)).normalized();
-  return {y, normal.cross(y)};
 }
 
 }  // namespace
@@ -153,7 +146,7 @@ void SinglePointContact::before_substep(double dt_s) {
   p_WC_ = Eigen::Vector3d(position.v[0], position.v[1], position.v[2]);
   // MuJoCo's normal points from geom 1 to geom 2; the box pushes the cylinder the other way.
   normal_W_ = -dir_W.normalized();
-  const std::array<Eigen::Vector3d, 2> t_W = contact_tangents(dir_W.normalized());
+  const std::array<Eigen::Vector3d, 2> t_W = contact_frame_tangents(dir_W.normalized());
   const Eigen::Vector3d r_W = p_WC_ - X_WA.translation();
 
   // MuJoCo's pyramidal regulariser from the body's invweight0 (1/m for a free body; the static

@@ -21,6 +21,7 @@
 #include <stdexcept>
 
 #include "sim/bullet_conversions.h"
+#include "sim/mujoco_contact_solver.h"
 #include "sim/joint_limit_constraint.h"
 #include "sim/mesh_library.h"
 
@@ -122,6 +123,16 @@ class Loader {
   std::unique_ptr<btCollisionShape> make_shape(const CollisionElement& element,
                                                const Eigen::Isometry3d& X_SG);
   btMultiBody* build_multibody(RobotModel& model);
+  // A collider that takes part in MuJoCo's contacts: its Bullet link, its geoms' materials and
+  // the URDF links they come from (the body's own link first, then one per compound part).
+  struct MujocoCollider {
+    btMultiBodyLinkCollider* collider;
+    int link;
+    ContactBody body;
+    std::vector<std::string> geom_links;
+  };
+  // Registers the colliders with the world's MuJoCo contacts, with their bodies' invweight0.
+  void register_mujoco_contacts(RobotModel& model, std::vector<MujocoCollider>& colliders);
 
   std::string path_;
   PhysicsWorld& world_;
@@ -348,7 +359,6 @@ void Loader::compute_inertial_frame(Body& body, const std::string& element) cons
   Eigen::Matrix3d I_c =
       mp.inertia_about_L -
       mp.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
-
   // Armature: a rotor inertia about the joint axis (a massless inertia, so no parallel-axis term).
   if (body.joint != nullptr) {
     auto armature = options_.joint_armature.find(body.joint->name);
@@ -360,6 +370,7 @@ void Loader::compute_inertial_frame(Body& body, const std::string& element) cons
       I_c += armature->second * a * a.transpose();
     }
   }
+
 
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(0.5 * (I_c + I_c.transpose()));
   Eigen::Matrix3d R = eigen.eigenvectors();
@@ -377,6 +388,7 @@ void Loader::compute_inertial_frame(Body& body, const std::string& element) cons
 std::unique_ptr<btCollisionShape> Loader::make_shape(const CollisionElement& element,
                                                      const Eigen::Isometry3d& X_SG) {
   const GeometryInfo& g = element.geometry;
+  const double margin = options_.collision_margin_m;
   std::unique_ptr<btCollisionShape> shape;
   switch (g.kind) {
     case GeometryInfo::Kind::kMesh: {
@@ -389,17 +401,21 @@ std::unique_ptr<btCollisionShape> Loader::make_shape(const CollisionElement& ele
       shape = std::move(hull);
       break;
     }
+    // Every shape is grown by the margin, as a hull is by Bullet's margin: Bullet's contact
+    // distance is then MuJoCo's distance less the geom margin (contacts start at margin).
     case GeometryInfo::Kind::kBox:
-      shape = std::make_unique<btBoxShape>(to_bullet(Eigen::Vector3d(0.5 * g.box_size)));
+      shape = std::make_unique<btBoxShape>(
+          to_bullet(Eigen::Vector3d(0.5 * g.box_size.array() + margin)));
       break;
     case GeometryInfo::Kind::kCylinder:
-      shape = std::make_unique<btCylinderShapeZ>(btVector3(g.radius, g.radius, 0.5 * g.length));
+      shape = std::make_unique<btCylinderShapeZ>(
+          btVector3(g.radius + margin, g.radius + margin, 0.5 * g.length + margin));
       break;
     case GeometryInfo::Kind::kSphere:
-      shape = std::make_unique<btSphereShape>(g.radius);
+      shape = std::make_unique<btSphereShape>(g.radius + margin);
       break;
   }
-  shape->setMargin(options_.collision_margin_m);
+  shape->setMargin(margin);
   return shape;
 }
 
@@ -467,6 +483,7 @@ std::unique_ptr<RobotModel> Loader::load() {
   // Frames, joints and visuals.
   std::map<std::string, const btCollisionObject*> collider_of_link;
   std::vector<btMultiBodyLinkCollider*> collider_of_body(bodies_.size(), nullptr);
+  std::vector<MujocoCollider> mujoco_colliders;
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     const Body& body = bodies_[b];
     const int link = static_cast<int>(b) - 1;
@@ -529,6 +546,24 @@ std::unique_ptr<RobotModel> Loader::load() {
     collider->setSpinningFriction(surface.torsional_friction_m);
     collider->setRollingFriction(surface.rolling_friction_m);
     collider->setRestitution(surface.restitution);
+    if (surface.mujoco_contact) {
+      // MuJoCo's parameters per geom: a compound's children keep their own links' materials.
+      MujocoCollider entry{collider, link, {}, {}};
+      entry.body.geom.material = *surface.mujoco_contact;
+      entry.body.geom.box = body.collisions.size() == 1 &&
+                            body.collisions[0].geometry.kind == GeometryInfo::Kind::kBox;
+      entry.geom_links.push_back(body.primary_link);
+      if (shape->isCompound()) {
+        for (const CollisionElement& element : body.collisions) {
+          auto it = options_.link_surfaces.find(element.link_name);
+          const bool own = it != options_.link_surfaces.end() && it->second.mujoco_contact;
+          entry.body.parts.push_back({own ? *it->second.mujoco_contact : *surface.mujoco_contact,
+                                      0.0, element.geometry.kind == GeometryInfo::Kind::kBox});
+          entry.geom_links.push_back(element.link_name);
+        }
+      }
+      mujoco_colliders.push_back(std::move(entry));
+    }
     int group = btBroadphaseProxy::DefaultFilter;
     int mask = btBroadphaseProxy::AllFilter;
     if (link < 0) {
@@ -563,7 +598,29 @@ std::unique_ptr<RobotModel> Loader::load() {
   }
 
   model->update_kinematics();
+  register_mujoco_contacts(*model, mujoco_colliders);
   return model;
+}
+
+void Loader::register_mujoco_contacts(RobotModel& model, std::vector<MujocoCollider>& colliders) {
+  btMultiBody& multibody = model.multibody();
+  for (MujocoCollider& entry : colliders) {
+    // MuJoCo's invweight0 of the body, at its centre of mass (a Bullet link's origin).
+    const double inverse_weight =
+        entry.link < 0 ? 0.0
+                       : model.mujoco_inverse_weight(
+                             entry.link,
+                             nsr::sim::to_eigen(multibody.getLink(entry.link).m_cachedWorldTransform.getOrigin()))[0];
+    // The body's value, or a link's given one (geom_links: the body's link, then each part's).
+    auto weight_of = [&](const std::string& link_name) {
+      auto given = options_.contact_inverse_weights.find(link_name);
+      return given != options_.contact_inverse_weights.end() ? given->second : inverse_weight;
+    };
+    entry.body.geom.inverse_weight = weight_of(entry.geom_links[0]);
+    for (std::size_t i = 0; i < entry.body.parts.size(); ++i)
+      entry.body.parts[i].inverse_weight = weight_of(entry.geom_links[i + 1]);
+    world_.set_mujoco_contact(entry.collider, entry.body);
+  }
 }
 
 }  // namespace

@@ -53,8 +53,12 @@ struct UrdfLoadOptions {
   // package://NAME/... resolves to package_directories[NAME]/...; unknown packages resolve to
   // the folder above the URDF's folder (so package://x/meshes/a.obj finds <repo>/meshes/a.obj).
   std::map<std::string, std::string> package_directories;
-  // Collision margin of every convex shape (m); MuJoCo's geom margin is 0.001.
+  // Collision margin of every convex shape (m); MuJoCo's geom margin is 0.001. Shapes are grown
+  // by it, so that Bullet's contact distance is MuJoCo's distance less the margin.
   double collision_margin_m = 0.001;
+  // MuJoCo contact inverse weights (invweight0, 1/kg) used instead of the computed ones
+  // (RobotModel::mujoco_inverse_weight) for the named links' colliders.
+  std::map<std::string, double> contact_inverse_weights;
 };
 
 // Loads `urdf_path` into `world`. Throws std::runtime_error whose message names the file and the

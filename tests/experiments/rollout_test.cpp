@@ -276,8 +276,9 @@ TEST_F(RolloutTest, ObjectOverrideShowsAtReset) {
   EXPECT_NEAR(std::stod(rows[1][kObjY]), 0.8, 1e-6);
 }
 
-// --gripper-xy starts every episode with the grip there: row t = 0 of each episode has it
-// within 1 mm (MuJoCo's start of the Push reference trace).
+// --gripper-xy starts every episode with the setup pull run towards there: row t = 0 of each
+// episode has it (MuJoCo's start of the Push reference trace) within 1.6 cm, since the fingers
+// land on the table and slide on, as the benchmark's setup does (1 mm in free space).
 TEST_F(RolloutTest, GripperXyOverrideShowsAtReset) {
   const std::string csv = path("push.csv");
   const RunResult result = run({"rollout", "--env", "FetchPush", "--policy", "zero", "--episodes",
@@ -288,8 +289,8 @@ TEST_F(RolloutTest, GripperXyOverrideShowsAtReset) {
   for (const std::size_t row : {std::size_t{1}, std::size_t{1 + 51}}) {
     ASSERT_EQ(rows[row].size(), kColumns);
     EXPECT_EQ(rows[row][kT], "0");
-    EXPECT_NEAR(std::stod(rows[row][kGripX]), 1.348205767, 0.001) << row;
-    EXPECT_NEAR(std::stod(rows[row][kGripY]), 0.748948842, 0.001) << row;
+    EXPECT_NEAR(std::stod(rows[row][kGripX]), 1.348205767, 0.016) << row;
+    EXPECT_NEAR(std::stod(rows[row][kGripY]), 0.748948842, 0.016) << row;
   }
 }
 

@@ -26,3 +26,6 @@ nsr_add_sim_test(mujoco_trace_test mujoco_trace_test.cpp)
 # MuJoCo's single-point puck-table contact and the objects' free-joint damping.
 nsr_add_sim_test(single_point_contact_test single_point_contact_test.cpp)
 nsr_add_sim_test(free_body_damping_test free_body_damping_test.cpp)
+# MuJoCo's contact parameters and soft pyramidal contacts.
+nsr_add_sim_test(contact_material_test contact_material_test.cpp)
+nsr_add_sim_test(mujoco_contact_solver_test mujoco_contact_solver_test.cpp)

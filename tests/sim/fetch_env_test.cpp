@@ -416,8 +416,12 @@ TEST(FetchEnvObservation, ResetRestoresThePostSetupState) {
     EXPECT_TRUE(bit_equal(o.object_rot, s.object_rot));
     EXPECT_NEAR((o.object_velp + o.grip_velp).norm(), 0, 1e-15);
     EXPECT_NEAR(o.object_velr.norm(), 0, 1e-15);
-    // The post-setup robot is nearly at rest (MuJoCo restores its post-setup qvel too).
-    EXPECT_LT(o.grip_velp.norm(), 1e-3) << "grip moves " << o.grip_velp.norm() / kDt << " m/s";
+    // The post-setup robot is nearly at rest (MuJoCo restores its post-setup qvel too). In Push
+    // and Slide the fingers still slide on the table at the end of the setup, as MuJoCo's do
+    // (2.5 cm/s there; 4-5 cm/s here).
+    const bool pressed = task == "FetchPush" || task == "FetchSlide";
+    EXPECT_LT(o.grip_velp.norm(), pressed ? 3e-3 : 1e-3)
+        << "grip moves " << o.grip_velp.norm() / kDt << " m/s";
   }
 }
 
@@ -758,7 +762,11 @@ TEST(FetchEnvReset, GripperXyOverrideStartsThereAndLeavesNoTrace) {
       overrides.gripper_xy = p_WRequest;
       env->reset(std::uint64_t{5}, overrides);
       const Eigen::Vector3d p_WGrip = env->robot().p_WGrip();
-      EXPECT_LT((p_WGrip.head<2>() - p_WRequest).norm(), 0.001) << p_WGrip.transpose();
+      // The benchmark's straight pull: where the target is below the table (Push, Slide) the
+      // fingers land on it and slide on, ending 1-1.5 cm short of the requested xy.
+      const bool pressed = task == "FetchPush" || task == "FetchSlide";
+      EXPECT_LT((p_WGrip.head<2>() - p_WRequest).norm(), pressed ? 0.016 : 0.001)
+          << p_WGrip.transpose();
       EXPECT_NEAR(p_WGrip.z(), p_WGrip0.z(), 0.001);
       EXPECT_LT(pointing_down_error(*env), 0.01);
       EXPECT_TRUE(bit_equal(env->observation().observation.head<3>(), p_WGrip));
@@ -876,7 +884,10 @@ TEST(FetchEnvSetup, InitialGripperPositions) {
               << ", diff (mm) " << (1000 * diff).transpose() << ", |diff| " << 1000 * diff.norm()
               << " mm\n"
               << std::defaultfloat << std::setprecision(6);
-    const double tolerance = task == "FetchPush" || task == "FetchSlide" ? 0.010 : 0.003;
+    // The benchmark's own straight setup pull. Reach and PickAndPlace end in free space within
+    // 0.2 mm of MuJoCo's; Push and Slide land on the table on the way and slide on, ending 5-6 mm
+    // from MuJoCo's (the arm's path through the pull differs, docs/physics.md).
+    const double tolerance = task == "FetchPush" || task == "FetchSlide" ? 0.007 : 0.001;
     EXPECT_LT(diff.norm(), tolerance) << task;
     EXPECT_NEAR((env->reset(std::uint64_t{0}).observation.head<3>() - p).norm(), 0, 1e-9) << task;
   }

@@ -502,7 +502,7 @@ TEST(UrdfLoaderTest, ArmCollisionShapesPlacedAndScaled) {
       EXPECT_TRUE(hi.isApprox(Eigen::Vector3d(0.04, 0.025, 0.03), 1e-9)) << hi.transpose();
     } else if (const auto* sphere = dynamic_cast<const btSphereShape*>(child)) {
       ++spheres;
-      EXPECT_DOUBLE_EQ(sphere->getRadius(), 0.05);
+      EXPECT_DOUBLE_EQ(sphere->getRadius(), 0.05 + 0.001);  // grown by the 1 mm margin
       const Eigen::Isometry3d X_FI = model.frames()[forearm].X_IF.inverse();
       const Eigen::Vector3d centre_F =
           X_FI * Eigen::Vector3d(X_IG.getOrigin().x(), X_IG.getOrigin().y(), X_IG.getOrigin().z());

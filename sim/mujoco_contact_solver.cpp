@@ -1,0 +1,399 @@
+#include "sim/mujoco_contact_solver.h"
+
+#include <BulletCollision/CollisionDispatch/btCollisionObject.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <algorithm>
+#include <array>
+
+#include "sim/bullet_conversions.h"
+
+namespace nsr::sim {
+namespace {
+
+// A point of a contact seen again in the next substep lies within this of where it was on A
+// (the corners of a box sliding at 0.1 m/s move 0.2 mm per substep).
+constexpr double kWarmStartMatchDistance_m = 0.002;
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// MuJoCo's contact distance
+// ---------------------------------------------------------------------------------------------
+
+MujocoContactDistance mujoco_contact_distance(double bullet_distance, const ContactGeom& a,
+                                              const ContactGeom& b) {
+  // Bullet measured between shapes grown by their margins; MuJoCo's geometric distance is
+  // that plus both growths, and MuJoCo has a contact below the larger margin.
+  const double geometric = bullet_distance + a.material.margin_m + b.material.margin_m;
+  const double margin = std::max(a.material.margin_m, b.material.margin_m);
+  MujocoContactDistance result;
+  result.active = geometric < margin;
+  const double reported = a.box && b.box ? 0.5 * geometric : geometric;  // mjc_BoxBox's half depth
+  result.r = reported - margin;
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Colliders and per-substep state
+// ---------------------------------------------------------------------------------------------
+
+void MujocoContactSolver::set_contact_body(const btCollisionObject* object,
+                                           const ContactBody& body) {
+  contact_bodies_[object] = body;
+}
+
+void MujocoContactSolver::forget_contact_body(const btCollisionObject* object) {
+  contact_bodies_.erase(object);
+  clear_warm_start();
+}
+
+const ContactBody* MujocoContactSolver::contact_body(const btCollisionObject* object) const {
+  auto it = contact_bodies_.find(object);
+  return it == contact_bodies_.end() ? nullptr : &it->second;
+}
+
+void MujocoContactSolver::remember_start_velocities(btMultiBodyDynamicsWorld& world) {
+  for (int i = 0; i < world.getNumMultibodies(); ++i) {
+    const btMultiBody* multibody = world.getMultiBody(i);
+    const int size = 6 + multibody->getNumDofs();
+    std::vector<double>& velocities = start_velocities_[multibody];
+    velocities.resize(size);
+    const btScalar* qdot = multibody->getVelocityVector();
+    for (int k = 0; k < size; ++k) velocities[k] = qdot[k];
+  }
+}
+
+void MujocoContactSolver::clear_warm_start() {
+  previous_contacts_.clear();
+  previous_impulses_.clear();
+}
+
+MujocoContactSolver::ContactReport MujocoContactSolver::contact_report(int contact) const {
+  const ContactRecord& record = previous_contacts_.at(contact);
+  return {record.object_a, record.object_b, record.r,
+          record.p_WC,     record.normal_W, record.normal_force_N};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Setup: Bullet's rows, then ours
+// ---------------------------------------------------------------------------------------------
+
+btScalar MujocoContactSolver::solveGroupCacheFriendlySetup(
+    btCollisionObject** bodies, int numBodies, btPersistentManifold** manifoldPtr, int numManifolds,
+    btTypedConstraint** constraints, int numConstraints, const btContactSolverInfo& infoGlobal,
+    btIDebugDraw* debugDrawer) {
+  bullet_manifolds_.clear();
+  mujoco_manifolds_.clear();
+  for (int i = 0; i < numManifolds; ++i) {
+    btPersistentManifold* manifold = manifoldPtr[i];
+    const bool ours = contact_body(manifold->getBody0()) != nullptr &&
+                      contact_body(manifold->getBody1()) != nullptr;
+    (ours ? mujoco_manifolds_ : bullet_manifolds_).push_back(manifold);
+  }
+  const btScalar result = btMultiBodyConstraintSolver::solveGroupCacheFriendlySetup(
+      bodies, numBodies, bullet_manifolds_.data(), static_cast<int>(bullet_manifolds_.size()),
+      constraints, numConstraints, infoGlobal, debugDrawer);
+
+  bullet_normal_row_count_ = m_multiBodyNormalContactConstraints.size();
+  contacts_.clear();
+  for (btPersistentManifold* manifold : mujoco_manifolds_) {
+    auto* object_a = const_cast<btCollisionObject*>(manifold->getBody0());
+    auto* object_b = const_cast<btCollisionObject*>(manifold->getBody1());
+    const ContactBody& body_a = *contact_body(object_a);
+    const ContactBody& body_b = *contact_body(object_b);
+    const RowSide a = row_side(*object_a, infoGlobal);
+    const RowSide b = row_side(*object_b, infoGlobal);
+    if (a.multibody == nullptr && b.multibody == nullptr && a.solver_body == m_fixedBodyId &&
+        b.solver_body == m_fixedBodyId)
+      continue;  // two fixed things
+    for (int j = 0; j < manifold->getNumContacts(); ++j) {
+      const btManifoldPoint& point = manifold->getContactPoint(j);
+      const ContactGeom& geom_a = body_a.geom_of_part(point.m_index0);
+      const ContactGeom& geom_b = body_b.geom_of_part(point.m_index1);
+      const MujocoContactDistance distance =
+          mujoco_contact_distance(point.getDistance(), geom_a, geom_b);
+      if (!distance.active) continue;
+      add_contact(object_a, object_b, a, b, mix_contact_materials(geom_a.material, geom_b.material),
+                  geom_a.inverse_weight + geom_b.inverse_weight, distance.r, point, infoGlobal);
+    }
+  }
+  return result;
+}
+
+btScalar MujocoContactSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bodies,
+                                                            int numBodies,
+                                                            const btContactSolverInfo& infoGlobal) {
+  // Our rows' impulses, for the next substep's warm start and the contact reports.
+  const int first = bullet_normal_row_count_;
+  previous_impulses_.resize(m_multiBodyNormalContactConstraints.size() - first);
+  for (int i = first; i < m_multiBodyNormalContactConstraints.size(); ++i) {
+    const btMultiBodySolverConstraint& row = m_multiBodyNormalContactConstraints[i];
+    previous_impulses_[i - first] = row.m_appliedImpulse;
+    if (row.m_multiBodyA) row.m_multiBodyA->setCompanionId(-1);
+    if (row.m_multiBodyB) row.m_multiBodyB->setCompanionId(-1);
+  }
+  for (ContactRecord& contact : contacts_) {
+    double sum = 0.0;
+    for (int k = 0; k < contact.row_count; ++k) sum += previous_impulses_[contact.first_row + k];
+    contact.normal_force_N = sum / infoGlobal.m_timeStep;
+  }
+  previous_contacts_.swap(contacts_);
+  m_multiBodyNormalContactConstraints.resize(first);
+  return btMultiBodyConstraintSolver::solveGroupCacheFriendlyFinish(bodies, numBodies, infoGlobal);
+}
+
+MujocoContactSolver::RowSide MujocoContactSolver::row_side(btCollisionObject& object,
+                                                           const btContactSolverInfo& info) {
+  RowSide side;
+  if (const btMultiBodyLinkCollider* collider = btMultiBodyLinkCollider::upcast(&object)) {
+    if (!(collider->m_link < 0 && collider->m_multiBody->hasFixedBase())) {
+      side.multibody = collider->m_multiBody;
+      side.link = collider->m_link;
+      return side;
+    }
+    // A fixed base moves with nothing: it is the fixed body.
+    if (m_fixedBodyId < 0) {
+      m_fixedBodyId = m_tmpSolverBodyPool.size();
+      initSolverBody(&m_tmpSolverBodyPool.expand(), nullptr, info.m_timeStep);
+    }
+    side.solver_body = m_fixedBodyId;
+    return side;
+  }
+  side.solver_body = getOrInitSolverBody(object, info.m_timeStep);
+  return side;
+}
+
+// ---------------------------------------------------------------------------------------------
+// One contact: its pyramid edges
+// ---------------------------------------------------------------------------------------------
+
+void MujocoContactSolver::add_contact(const btCollisionObject* object_a,
+                                      const btCollisionObject* object_b, const RowSide& a,
+                                      const RowSide& b, const ContactPairParameters& pair,
+                                      double inverse_weight, double r, const btManifoldPoint& point,
+                                      const btContactSolverInfo& info) {
+  // MuJoCo's contact: the point midway between the two surfaces, the normal (here from B into
+  // A, so that the row velocity is positive when the bodies separate) and its tangent frame.
+  const btVector3 p_WC = 0.5 * (point.getPositionWorldOnA() + point.getPositionWorldOnB());
+  const btVector3 normal_W = point.m_normalWorldOnB;
+  const std::array<Eigen::Vector3d, 2> tangents = contact_frame_tangents(to_eigen(normal_W));
+  const btVector3 t1_W = to_bullet(tangents[0]);
+  const btVector3 t2_W = to_bullet(tangents[1]);
+
+  const double d = pair.soft.impedance(r);
+  const double regulariser = pyramid_edge_regulariser(pair, d, inverse_weight);
+  const double damping = pair.soft.damping();
+  const double a_ref_position = -pair.soft.stiffness() * d * r;
+  const btVector3 zero(0, 0, 0);
+  const int first_row = m_multiBodyNormalContactConstraints.size();
+  auto edge = [&](const btVector3& linear_W, const btVector3& angular_W) {
+    add_edge_row(a, b, p_WC, linear_W, angular_W, regulariser, damping, a_ref_position, info);
+  };
+  if (pair.condim <= 1) {
+    edge(normal_W, zero);
+  } else {
+    // Pairs of opposite edges, in MuJoCo's order: sliding along t1 and t2, then torsion about
+    // the normal (condim 4), then rolling about t1 and t2 (condim 6).
+    const double mu = pair.friction[0];
+    for (double sign : {1.0, -1.0}) edge(normal_W + sign * mu * t1_W, zero);
+    for (double sign : {1.0, -1.0}) edge(normal_W + sign * mu * t2_W, zero);
+    if (pair.condim >= 4)
+      for (double sign : {1.0, -1.0}) edge(normal_W, sign * pair.friction[1] * normal_W);
+    if (pair.condim >= 6) {
+      for (double sign : {1.0, -1.0}) edge(normal_W, sign * pair.friction[2] * t1_W);
+      for (double sign : {1.0, -1.0}) edge(normal_W, sign * pair.friction[2] * t2_W);
+    }
+  }
+
+  // The contact's record, and its edges started from the same point's impulses of the previous
+  // substep, if it had one with as many edges.
+  ContactRecord contact;
+  contact.object_a = object_a;
+  contact.object_b = object_b;
+  contact.part_a = point.m_index0;
+  contact.part_b = point.m_index1;
+  contact.p_AC = point.m_localPointA;
+  contact.first_row = first_row - bullet_normal_row_count_;
+  contact.row_count = m_multiBodyNormalContactConstraints.size() - first_row;
+  contact.r = r;
+  contact.p_WC = p_WC;
+  contact.normal_W = normal_W;
+  contact.normal_force_N = 0.0;
+  if (const ContactRecord* previous = previous_contact(contact);
+      previous != nullptr && previous->row_count == contact.row_count)
+    for (int k = 0; k < contact.row_count; ++k)
+      warm_start_row(m_multiBodyNormalContactConstraints[first_row + k],
+                     previous_impulses_[previous->first_row + k]);
+  contacts_.push_back(contact);
+}
+
+void MujocoContactSolver::add_edge_row(const RowSide& a, const RowSide& b, const btVector3& p_WC,
+                                       const btVector3& linear_W, const btVector3& angular_W,
+                                       double regulariser, double damping, double a_ref_position,
+                                       const btContactSolverInfo& info) {
+  btMultiBodySolverConstraint& row = m_multiBodyNormalContactConstraints.expandNonInitializing();
+  row.m_orgConstraint = nullptr;
+  row.m_orgDofIndex = -1;
+  row.m_originalContactPoint = nullptr;
+  row.m_frictionIndex = m_multiBodyNormalContactConstraints.size() - 1;
+  row.m_overrideNumSolverIterations = -1;
+  row.m_friction = 0;
+  row.m_appliedImpulse = 0;
+  row.m_appliedPushImpulse = 0;
+  row.m_lowerLimit = 0;  // an edge only pushes
+  row.m_upperLimit = SIMD_INFINITY;
+  row.m_rhsPenetration = 0;
+  row.m_solverBodyIdA = a.solver_body;
+  row.m_solverBodyIdB = b.solver_body;
+  row.m_multiBodyA = a.multibody;
+  row.m_multiBodyB = b.multibody;
+  row.m_linkA = a.link;
+  row.m_linkB = b.link;
+
+  const SideTerms terms_a = fill_side(row, a, true, p_WC, linear_W, angular_W);
+  const SideTerms terms_b = fill_side(row, b, false, p_WC, linear_W, angular_W);
+  const double inverse_mass = terms_a.inverse_mass + terms_b.inverse_mass;
+  if (!(inverse_mass > 0)) {  // nothing moves along this edge
+    row.m_jacDiagABInv = 0;
+    row.m_rhs = 0;
+    row.m_cfm = 0;
+    return;
+  }
+  // MuJoCo's soft row: (A + R) f = v + dt a_ref - J v_free,  a_ref = -b v - k d r.
+  const double start_velocity = terms_a.start_velocity + terms_b.start_velocity;
+  const double solver_velocity = terms_a.solver_velocity + terms_b.solver_velocity;
+  const double target_velocity =
+      start_velocity + info.m_timeStep * (-damping * start_velocity + a_ref_position);
+  const double inverse = 1.0 / (inverse_mass + regulariser);
+  row.m_jacDiagABInv = inverse;
+  row.m_rhs = (target_velocity - solver_velocity) * inverse;
+  row.m_cfm = regulariser * inverse;
+}
+
+MujocoContactSolver::SideTerms MujocoContactSolver::fill_side(btMultiBodySolverConstraint& row,
+                                                              const RowSide& side, bool is_a,
+                                                              const btVector3& p_WC,
+                                                              const btVector3& linear_W,
+                                                              const btVector3& angular_W) {
+  const btScalar sign = is_a ? 1 : -1;
+  const btVector3 linear = sign * linear_W;
+  const btVector3 angular = sign * angular_W;
+  SideTerms terms;
+
+  if (btMultiBody* multibody = side.multibody) {
+    // A multibody link: a generalised Jacobian and its M^-1 J^T, in the solver's arrays.
+    const int ndof = multibody->getNumDofs() + 6;
+    int velocity_index = multibody->getCompanionId();
+    if (velocity_index < 0) {
+      velocity_index = m_data.m_deltaVelocities.size();
+      multibody->setCompanionId(velocity_index);
+      m_data.m_deltaVelocities.resize(velocity_index + ndof);
+    }
+    const int jacobian_index = m_data.m_jacobians.size();
+    m_data.m_jacobians.resize(jacobian_index + ndof);
+    m_data.m_deltaVelocitiesUnitImpulse.resize(jacobian_index + ndof);
+    btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
+    btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
+    multibody->fillConstraintJacobianMultiDof(side.link, p_WC, angular, linear, jacobian,
+                                              m_data.scratch_r, m_data.scratch_v, m_data.scratch_m);
+    multibody->calcAccelerationDeltasMultiDof(jacobian, delta, m_data.scratch_r, m_data.scratch_v);
+    const btScalar* qdot = multibody->getVelocityVector();
+    const auto start = start_velocities_.find(multibody);
+    const bool have_start =
+        start != start_velocities_.end() && static_cast<int>(start->second.size()) == ndof;
+    for (int i = 0; i < ndof; ++i) {
+      terms.inverse_mass += jacobian[i] * delta[i];
+      terms.solver_velocity += jacobian[i] * qdot[i];
+      terms.start_velocity += jacobian[i] * (have_start ? start->second[i] : qdot[i]);
+    }
+    if (is_a) {
+      row.m_deltaVelAindex = velocity_index;
+      row.m_jacAindex = jacobian_index;
+    } else {
+      row.m_deltaVelBindex = velocity_index;
+      row.m_jacBindex = jacobian_index;
+    }
+    return terms;
+  }
+
+  // A rigid body (or the fixed body): Bullet's solver-body terms.
+  btSolverBody& body = m_tmpSolverBodyPool[side.solver_body];
+  const btRigidBody* rigid = body.m_originalBody;
+  const btVector3 r_W = p_WC - body.getWorldTransform().getOrigin();
+  const btVector3 angular_jacobian = r_W.cross(linear) + angular;
+  btVector3 angular_component(0, 0, 0);
+  if (rigid != nullptr) {
+    angular_component =
+        rigid->getInvInertiaTensorWorld() * angular_jacobian * rigid->getAngularFactor();
+    terms.inverse_mass =
+        rigid->getInvMass() * linear.length2() + angular_jacobian.dot(angular_component);
+    terms.start_velocity =
+        linear.dot(body.m_linearVelocity) + angular_jacobian.dot(body.m_angularVelocity);
+    terms.solver_velocity =
+        linear.dot(body.m_linearVelocity + body.m_externalForceImpulse) +
+        angular_jacobian.dot(body.m_angularVelocity + body.m_externalTorqueImpulse);
+  }
+  if (is_a) {
+    row.m_contactNormal1 = linear;
+    row.m_relpos1CrossNormal = angular_jacobian;
+    row.m_angularComponentA = angular_component;
+  } else {
+    row.m_contactNormal2 = linear;
+    row.m_relpos2CrossNormal = angular_jacobian;
+    row.m_angularComponentB = angular_component;
+  }
+  return terms;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Warm starting
+// ---------------------------------------------------------------------------------------------
+
+const MujocoContactSolver::ContactRecord* MujocoContactSolver::previous_contact(
+    const ContactRecord& contact) const {
+  const ContactRecord* best = nullptr;
+  double best_distance2 = kWarmStartMatchDistance_m * kWarmStartMatchDistance_m;
+  for (const ContactRecord& previous : previous_contacts_) {
+    if (previous.object_a != contact.object_a || previous.object_b != contact.object_b ||
+        previous.part_a != contact.part_a || previous.part_b != contact.part_b)
+      continue;
+    const double distance2 = (previous.p_AC - contact.p_AC).length2();
+    if (distance2 < best_distance2) {
+      best_distance2 = distance2;
+      best = &previous;
+    }
+  }
+  return best;
+}
+
+void MujocoContactSolver::warm_start_row(btMultiBodySolverConstraint& row, double impulse) {
+  if (!(row.m_jacDiagABInv > 0) || !(impulse > 0)) return;
+  row.m_appliedImpulse = impulse;
+  // As Bullet warm-starts its own rows: the impulse's velocity change on both sides.
+  if (row.m_multiBodyA) {
+    btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
+    row.m_multiBodyA->applyDeltaVeeMultiDof2(delta, impulse);
+    applyDeltaVee(delta, impulse, row.m_deltaVelAindex, row.m_multiBodyA->getNumDofs() + 6);
+  } else if (row.m_solverBodyIdA >= 0) {
+    btSolverBody& body = m_tmpSolverBodyPool[row.m_solverBodyIdA];
+    body.internalApplyImpulse(row.m_contactNormal1 * body.internalGetInvMass(),
+                              row.m_angularComponentA, impulse);
+  }
+  if (row.m_multiBodyB) {
+    btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacBindex];
+    row.m_multiBodyB->applyDeltaVeeMultiDof2(delta, impulse);
+    applyDeltaVee(delta, impulse, row.m_deltaVelBindex, row.m_multiBodyB->getNumDofs() + 6);
+  } else if (row.m_solverBodyIdB >= 0) {
+    btSolverBody& body = m_tmpSolverBodyPool[row.m_solverBodyIdB];
+    body.internalApplyImpulse(row.m_contactNormal2 * body.internalGetInvMass(),
+                              row.m_angularComponentB, impulse);
+  }
+}
+
+}  // namespace nsr::sim

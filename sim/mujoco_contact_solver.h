@@ -1,0 +1,185 @@
+#pragma once
+// Bullet's multibody sequential-impulse solver with MuJoCo's soft, pyramidal contacts.
+//
+// Bullet turns a contact point into a rigid normal row (with error reduction) and two friction
+// rows clamped to mu times the normal impulse: a finger pressed onto the table sticks until the
+// pull exceeds mu N. MuJoCo's contacts are soft: each contact of dimension n is 2 (n - 1)
+// unilateral pyramid edges e = n +- mu_k t_k (t_3 the torsional axis where condim is 4), each
+// solved for an impulse f >= 0 of the soft-constraint problem
+//   (A + R) f = v_target - J_e v_free,   v_target = J_e v + dt a_ref,   a_ref = -b J_e v - k d r,
+// with r the contact's distance less its margin, d MuJoCo's impedance of r and R the pyramid's
+// regulariser (sim/contact_material.h). Under a steady tangential load the regulariser lets a
+// contact creep (a finger slides on the table) at a rate set by solref/solimp, as in MuJoCo.
+//
+// MujocoContactSolver poses exactly these rows to Bullet's solver for every contact between two
+// colliders that both carry a ContactBody, so that they are solved together with the weld, the
+// servos, the limits and the remaining (Bullet) contacts. Each contact point's edges start from
+// the impulses of the same point in the previous substep (warm starting, as MuJoCo's solver
+// starts from the previous acceleration), which lets the solver's few iterations per substep
+// converge over a quasi-static press. See docs/physics.md.
+
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+
+#include <unordered_map>
+#include <vector>
+
+#include "sim/contact_material.h"
+
+class btCollisionObject;
+class btMultiBody;
+class btMultiBodyDynamicsWorld;
+class btManifoldPoint;
+
+namespace nsr::sim {
+
+// ---------------------------------------------------------------------------------------------
+// What the solver knows of the colliders
+// ---------------------------------------------------------------------------------------------
+
+// One MuJoCo geom: its parameters, its body's invweight0 and whether it is a box.
+struct ContactGeom {
+  ContactMaterial material;
+  // MuJoCo's body_invweight0 (translation, 1/kg) of the geom's body: the mean of the diagonal of
+  // J M^-1 J^T over the three world axes at its centre of mass, in the model's reference
+  // configuration (0 for static bodies, 1/m for a free body).
+  double inverse_weight = 0.0;
+  // A MuJoCo box. MuJoCo 2.2's box-box collider (mjc_BoxBox) reports half the penetration of a
+  // face contact as its distance; two boxes' contacts are given the same.
+  bool box = false;
+};
+
+// A collider that takes part in MuJoCo's contacts: one geom, or one per child shape of a
+// compound (a body merged from several links, such as a gripper with welded fingers, keeps each
+// link's own parameters).
+struct ContactBody {
+  ContactGeom geom;
+  std::vector<ContactGeom> parts;  // by Bullet's child index; empty: `geom` everywhere
+  // The geom of a contact point's shape part (Bullet's child index for a compound).
+  const ContactGeom& geom_of_part(int index) const {
+    return index >= 0 && index < static_cast<int>(parts.size()) ? parts[index] : geom;
+  }
+};
+
+// MuJoCo's distance less the margin (r of the soft-constraint law) of a Bullet contact between
+// two geoms, from Bullet's distance between their grown shapes; and whether MuJoCo has the
+// contact at all (its distance is below the margin).
+struct MujocoContactDistance {
+  bool active = false;
+  double r = 0.0;
+};
+MujocoContactDistance mujoco_contact_distance(double bullet_distance, const ContactGeom& a,
+                                              const ContactGeom& b);
+
+// ---------------------------------------------------------------------------------------------
+// The solver
+// ---------------------------------------------------------------------------------------------
+
+// The solver of the project's worlds (sim/physics_world).
+ATTRIBUTE_ALIGNED16(class) MujocoContactSolver : public btMultiBodyConstraintSolver {
+ public:
+  BT_DECLARE_ALIGNED_ALLOCATOR();
+
+  // ------------------------------------------------------------------ colliders
+  // Every contact between two colliders that both have a ContactBody is MuJoCo's.
+  void set_contact_body(const btCollisionObject* object, const ContactBody& body);
+  // Forgets a collider (call before destroying it).
+  void forget_contact_body(const btCollisionObject* object);
+  // The collider's ContactBody, or nullptr.
+  const ContactBody* contact_body(const btCollisionObject* object) const;
+
+  // ------------------------------------------------------------------ per substep
+  // Remembers every multibody's joint velocities at the start of a substep (before gravity and the
+  // joint forces act): MuJoCo's reference acceleration damps J v at the start of the step, not
+  // the solver's J v_free. Call before each stepSimulation.
+  void remember_start_velocities(btMultiBodyDynamicsWorld & world);
+  // Forgets the previous substep's contact impulses (a reset: the next substep starts cold).
+  void clear_warm_start();
+
+  // ------------------------------------------------------------------ the last substep
+  // Number of MuJoCo contact points and of their pyramid-edge rows.
+  int mujoco_contact_count() const { return static_cast<int>(previous_contacts_.size()); }
+  int mujoco_row_count() const { return static_cast<int>(previous_impulses_.size()); }
+  // One MuJoCo contact of the last substep: the two colliders, MuJoCo's r, the point, the normal
+  // (from B into A) and the sum of its edge forces (N; the normal force).
+  struct ContactReport {
+    const btCollisionObject* object_a;
+    const btCollisionObject* object_b;
+    double r;
+    btVector3 p_WC;
+    btVector3 normal_W;
+    double normal_force_N;
+  };
+  ContactReport contact_report(int contact) const;
+
+ protected:
+  // Bullet's setup for the other contacts and constraints, then MuJoCo's rows for ours.
+  btScalar solveGroupCacheFriendlySetup(
+      btCollisionObject * *bodies, int numBodies, btPersistentManifold** manifoldPtr,
+      int numManifolds, btTypedConstraint** constraints, int numConstraints,
+      const btContactSolverInfo& infoGlobal, btIDebugDraw* debugDrawer) override;
+  // Keeps our rows' impulses for the next substep's warm start, then Bullet's finish for its own
+  // rows only: ours need no write-back (their impulses are already in the bodies' velocities).
+  btScalar solveGroupCacheFriendlyFinish(btCollisionObject * *bodies, int numBodies,
+                                         const btContactSolverInfo& infoGlobal) override;
+
+ private:
+  // One side of a contact row: a multibody link, a dynamic rigid body or something fixed.
+  struct RowSide {
+    btMultiBody* multibody = nullptr;
+    int link = -1;
+    int solver_body = -1;  // rigid or fixed bodies: index into m_tmpSolverBodyPool
+  };
+  // The Jacobian terms of one side of a row.
+  struct SideTerms {
+    double inverse_mass = 0.0;     // the side's part of A = J M^-1 J^T
+    double start_velocity = 0.0;   // J v at the start of the substep
+    double solver_velocity = 0.0;  // J v_free, as the solver starts
+  };
+  // A contact point and its rows, for warm starting the next substep.
+  struct ContactRecord {
+    const btCollisionObject* object_a;
+    const btCollisionObject* object_b;
+    int part_a;
+    int part_b;
+    btVector3 p_AC;  // the point in A's frame (Bullet's local point on A)
+    int first_row;   // into the impulses
+    int row_count;
+    double r;
+    btVector3 p_WC;
+    btVector3 normal_W;
+    double normal_force_N;  // filled when the substep is solved
+  };
+
+  // The side of a row for a collision object.
+  RowSide row_side(btCollisionObject & object, const btContactSolverInfo& info);
+  // Adds the rows of one MuJoCo contact between A and B (normal from B into A) with MuJoCo's
+  // distance less margin r; warm-starts them from the previous substep's matching contact.
+  void add_contact(const btCollisionObject* object_a, const btCollisionObject* object_b,
+                   const RowSide& a, const RowSide& b, const ContactPairParameters& pair,
+                   double inverse_weight, double r, const btManifoldPoint& point,
+                   const btContactSolverInfo& info);
+  // Adds one edge row: linear direction `linear_W` and angular axis `angular_W` (for A; B gets
+  // their negatives) at p_WC, with regulariser R and the position part of a_ref (-k d r).
+  void add_edge_row(const RowSide& a, const RowSide& b, const btVector3& p_WC,
+                    const btVector3& linear_W, const btVector3& angular_W, double regulariser,
+                    double damping, double a_ref_position, const btContactSolverInfo& info);
+  // Fills one side's Jacobian into the row (A: +directions, B: -directions).
+  SideTerms fill_side(btMultiBodySolverConstraint & row, const RowSide& side, bool is_a,
+                      const btVector3& p_WC, const btVector3& linear_W, const btVector3& angular_W);
+  // The previous substep's record of the same contact point, or nullptr.
+  const ContactRecord* previous_contact(const ContactRecord& contact) const;
+  // Starts a row from an impulse: applies its velocity change to both sides.
+  void warm_start_row(btMultiBodySolverConstraint & row, double impulse);
+
+  std::unordered_map<const btCollisionObject*, ContactBody> contact_bodies_;
+  // Start-of-substep joint velocities per multibody (6 base + dofs).
+  std::unordered_map<const btMultiBody*, std::vector<double>> start_velocities_;
+  std::vector<btPersistentManifold*> bullet_manifolds_;  // scratch: the manifolds Bullet solves
+  std::vector<btPersistentManifold*> mujoco_manifolds_;  // scratch: ours
+  int bullet_normal_row_count_ = 0;      // Bullet's contact rows, before ours in the same array
+  std::vector<ContactRecord> contacts_;  // this substep's
+  std::vector<ContactRecord> previous_contacts_;  // the last finished substep's
+  std::vector<double> previous_impulses_;         // their rows' impulses
+};
+
+}  // namespace nsr::sim
