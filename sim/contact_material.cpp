@@ -79,6 +79,25 @@ std::array<Eigen::Vector3d, 2> contact_frame_tangents(const Eigen::Vector3d& nor
 
 int pyramid_edge_count(int condim) { return condim <= 1 ? 1 : 2 * (condim - 1); }
 
+PyramidEdge pyramid_edge(const ContactPairParameters& pair, int k, const Eigen::Vector3d& normal,
+                         const std::array<Eigen::Vector3d, 2>& tangents) {
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  if (pair.condim <= 1) return {normal, zero};
+  const double sign = k % 2 == 0 ? 1.0 : -1.0;  // each pair of opposite edges
+  switch (k / 2) {
+    case 0:  // sliding along t1
+      return {normal + sign * pair.friction[0] * tangents[0], zero};
+    case 1:  // sliding along t2
+      return {normal + sign * pair.friction[0] * tangents[1], zero};
+    case 2:  // torsion about the normal
+      return {normal, sign * pair.friction[1] * normal};
+    case 3:  // rolling about t1
+      return {normal, sign * pair.friction[2] * tangents[0]};
+    default:  // rolling about t2
+      return {normal, sign * pair.friction[2] * tangents[1]};
+  }
+}
+
 double pyramid_edge_regulariser(const ContactPairParameters& pair, double impedance,
                                 double inverse_weight) {
   const double per_weight = (1.0 - impedance) / impedance;

@@ -23,8 +23,8 @@ namespace nsr::sim {
 struct ContactMaterial {
   // Sliding friction, torsional friction (m) and rolling friction (m).
   std::array<double, 3> friction{1.0, 0.005, 0.0001};
-  // Contact dimensionality: 1 frictionless, 3 sliding friction, 4 adds torsional friction
-  // (6, rolling friction, is not supported).
+  // Contact dimensionality, as MuJoCo's: 1 frictionless, 3 sliding friction, 4 adds torsional
+  // friction, 6 rolling friction.
   int condim = 3;
   // solref and solimp of the geom's contacts (MuJoCo's defaults: 0.02 1, 0.9 0.95 0.001 0.5 2).
   SoftConstraintParameters soft;
@@ -65,6 +65,19 @@ std::array<Eigen::Vector3d, 2> contact_frame_tangents(const Eigen::Vector3d& nor
 
 // Number of pyramid edges (solver rows) of a contact: 2 (condim - 1), 1 when frictionless.
 int pyramid_edge_count(int condim);
+
+// One edge of the pyramid: the row's Jacobian is linear . v_C + angular . w (relative velocity
+// and angular velocity of the two bodies at the contact point).
+struct PyramidEdge {
+  Eigen::Vector3d linear;
+  Eigen::Vector3d angular;
+};
+// Edge k < pyramid_edge_count(condim) of a contact with unit normal n and tangents t, in MuJoCo's
+// order (engine_core_constraint.c, mj_instantiateContact): n + mu t1, n - mu t1, n + mu t2,
+// n - mu t2, then the normal with +- torsion about it (condim 4), then +- rolling about t1 and
+// t2 (condim 6).
+PyramidEdge pyramid_edge(const ContactPairParameters& pair, int k, const Eigen::Vector3d& normal,
+                         const std::array<Eigen::Vector3d, 2>& tangents);
 
 // MuJoCo's regulariser R of every edge of a pyramidal contact (mj_makeImpedance with impratio 1):
 //   R = 2 mu^2 (1 - d)/d (1 + mu^2) w,

@@ -1,7 +1,6 @@
 #include "sim/mujoco_contact_solver.h"
 
 #include <BulletCollision/CollisionDispatch/btCollisionObject.h>
-#include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -183,32 +182,16 @@ void MujocoContactSolver::add_contact(const btCollisionObject* object_a,
   const btVector3 p_WC = 0.5 * (point.getPositionWorldOnA() + point.getPositionWorldOnB());
   const btVector3 normal_W = point.m_normalWorldOnB;
   const std::array<Eigen::Vector3d, 2> tangents = contact_frame_tangents(to_eigen(normal_W));
-  const btVector3 t1_W = to_bullet(tangents[0]);
-  const btVector3 t2_W = to_bullet(tangents[1]);
 
   const double d = pair.soft.impedance(r);
   const double regulariser = pyramid_edge_regulariser(pair, d, inverse_weight);
   const double damping = pair.soft.damping();
   const double a_ref_position = -pair.soft.stiffness() * d * r;
-  const btVector3 zero(0, 0, 0);
   const int first_row = m_multiBodyNormalContactConstraints.size();
-  auto edge = [&](const btVector3& linear_W, const btVector3& angular_W) {
-    add_edge_row(a, b, p_WC, linear_W, angular_W, regulariser, damping, a_ref_position, info);
-  };
-  if (pair.condim <= 1) {
-    edge(normal_W, zero);
-  } else {
-    // Pairs of opposite edges, in MuJoCo's order: sliding along t1 and t2, then torsion about
-    // the normal (condim 4), then rolling about t1 and t2 (condim 6).
-    const double mu = pair.friction[0];
-    for (double sign : {1.0, -1.0}) edge(normal_W + sign * mu * t1_W, zero);
-    for (double sign : {1.0, -1.0}) edge(normal_W + sign * mu * t2_W, zero);
-    if (pair.condim >= 4)
-      for (double sign : {1.0, -1.0}) edge(normal_W, sign * pair.friction[1] * normal_W);
-    if (pair.condim >= 6) {
-      for (double sign : {1.0, -1.0}) edge(normal_W, sign * pair.friction[2] * t1_W);
-      for (double sign : {1.0, -1.0}) edge(normal_W, sign * pair.friction[2] * t2_W);
-    }
+  for (int k = 0; k < pyramid_edge_count(pair.condim); ++k) {
+    const PyramidEdge edge = pyramid_edge(pair, k, to_eigen(normal_W), tangents);
+    add_edge_row(a, b, p_WC, to_bullet(edge.linear), to_bullet(edge.angular), regulariser, damping,
+                 a_ref_position, info);
   }
 
   // The contact's record, and its edges started from the same point's impulses of the previous
@@ -376,23 +359,23 @@ void MujocoContactSolver::warm_start_row(btMultiBodySolverConstraint& row, doubl
   if (!(row.m_jacDiagABInv > 0) || !(impulse > 0)) return;
   row.m_appliedImpulse = impulse;
   // As Bullet warm-starts its own rows: the impulse's velocity change on both sides.
-  if (row.m_multiBodyA) {
-    btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
-    row.m_multiBodyA->applyDeltaVeeMultiDof2(delta, impulse);
-    applyDeltaVee(delta, impulse, row.m_deltaVelAindex, row.m_multiBodyA->getNumDofs() + 6);
-  } else if (row.m_solverBodyIdA >= 0) {
-    btSolverBody& body = m_tmpSolverBodyPool[row.m_solverBodyIdA];
-    body.internalApplyImpulse(row.m_contactNormal1 * body.internalGetInvMass(),
-                              row.m_angularComponentA, impulse);
-  }
-  if (row.m_multiBodyB) {
-    btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacBindex];
-    row.m_multiBodyB->applyDeltaVeeMultiDof2(delta, impulse);
-    applyDeltaVee(delta, impulse, row.m_deltaVelBindex, row.m_multiBodyB->getNumDofs() + 6);
-  } else if (row.m_solverBodyIdB >= 0) {
-    btSolverBody& body = m_tmpSolverBodyPool[row.m_solverBodyIdB];
-    body.internalApplyImpulse(row.m_contactNormal2 * body.internalGetInvMass(),
-                              row.m_angularComponentB, impulse);
+  apply_side_impulse(row.m_multiBodyA, row.m_jacAindex, row.m_deltaVelAindex, row.m_solverBodyIdA,
+                     row.m_contactNormal1, row.m_angularComponentA, impulse);
+  apply_side_impulse(row.m_multiBodyB, row.m_jacBindex, row.m_deltaVelBindex, row.m_solverBodyIdB,
+                     row.m_contactNormal2, row.m_angularComponentB, impulse);
+}
+
+void MujocoContactSolver::apply_side_impulse(btMultiBody* multibody, int jacobian_index,
+                                             int velocity_index, int solver_body,
+                                             const btVector3& linear,
+                                             const btVector3& angular_component, double impulse) {
+  if (multibody != nullptr) {
+    btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
+    multibody->applyDeltaVeeMultiDof2(delta, impulse);
+    applyDeltaVee(delta, impulse, velocity_index, multibody->getNumDofs() + 6);
+  } else if (solver_body >= 0) {
+    btSolverBody& body = m_tmpSolverBodyPool[solver_body];
+    body.internalApplyImpulse(linear * body.internalGetInvMass(), angular_component, impulse);
   }
 }
 

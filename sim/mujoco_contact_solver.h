@@ -75,7 +75,7 @@ MujocoContactDistance mujoco_contact_distance(double bullet_distance, const Cont
 // ---------------------------------------------------------------------------------------------
 
 // The solver of the project's worlds (sim/physics_world).
-ATTRIBUTE_ALIGNED16(class) MujocoContactSolver : public btMultiBodyConstraintSolver {
+class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
  public:
   BT_DECLARE_ALIGNED_ALLOCATOR();
 
@@ -91,7 +91,7 @@ ATTRIBUTE_ALIGNED16(class) MujocoContactSolver : public btMultiBodyConstraintSol
   // Remembers every multibody's joint velocities at the start of a substep (before gravity and the
   // joint forces act): MuJoCo's reference acceleration damps J v at the start of the step, not
   // the solver's J v_free. Call before each stepSimulation.
-  void remember_start_velocities(btMultiBodyDynamicsWorld & world);
+  void remember_start_velocities(btMultiBodyDynamicsWorld& world);
   // Forgets the previous substep's contact impulses (a reset: the next substep starts cold).
   void clear_warm_start();
 
@@ -113,13 +113,14 @@ ATTRIBUTE_ALIGNED16(class) MujocoContactSolver : public btMultiBodyConstraintSol
 
  protected:
   // Bullet's setup for the other contacts and constraints, then MuJoCo's rows for ours.
-  btScalar solveGroupCacheFriendlySetup(
-      btCollisionObject * *bodies, int numBodies, btPersistentManifold** manifoldPtr,
-      int numManifolds, btTypedConstraint** constraints, int numConstraints,
-      const btContactSolverInfo& infoGlobal, btIDebugDraw* debugDrawer) override;
+  btScalar solveGroupCacheFriendlySetup(btCollisionObject** bodies, int numBodies,
+                                        btPersistentManifold** manifoldPtr, int numManifolds,
+                                        btTypedConstraint** constraints, int numConstraints,
+                                        const btContactSolverInfo& infoGlobal,
+                                        btIDebugDraw* debugDrawer) override;
   // Keeps our rows' impulses for the next substep's warm start, then Bullet's finish for its own
   // rows only: ours need no write-back (their impulses are already in the bodies' velocities).
-  btScalar solveGroupCacheFriendlyFinish(btCollisionObject * *bodies, int numBodies,
+  btScalar solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int numBodies,
                                          const btContactSolverInfo& infoGlobal) override;
 
  private:
@@ -151,7 +152,7 @@ ATTRIBUTE_ALIGNED16(class) MujocoContactSolver : public btMultiBodyConstraintSol
   };
 
   // The side of a row for a collision object.
-  RowSide row_side(btCollisionObject & object, const btContactSolverInfo& info);
+  RowSide row_side(btCollisionObject& object, const btContactSolverInfo& info);
   // Adds the rows of one MuJoCo contact between A and B (normal from B into A) with MuJoCo's
   // distance less margin r; warm-starts them from the previous substep's matching contact.
   void add_contact(const btCollisionObject* object_a, const btCollisionObject* object_b,
@@ -164,12 +165,16 @@ ATTRIBUTE_ALIGNED16(class) MujocoContactSolver : public btMultiBodyConstraintSol
                     const btVector3& linear_W, const btVector3& angular_W, double regulariser,
                     double damping, double a_ref_position, const btContactSolverInfo& info);
   // Fills one side's Jacobian into the row (A: +directions, B: -directions).
-  SideTerms fill_side(btMultiBodySolverConstraint & row, const RowSide& side, bool is_a,
+  SideTerms fill_side(btMultiBodySolverConstraint& row, const RowSide& side, bool is_a,
                       const btVector3& p_WC, const btVector3& linear_W, const btVector3& angular_W);
   // The previous substep's record of the same contact point, or nullptr.
   const ContactRecord* previous_contact(const ContactRecord& contact) const;
   // Starts a row from an impulse: applies its velocity change to both sides.
-  void warm_start_row(btMultiBodySolverConstraint & row, double impulse);
+  void warm_start_row(btMultiBodySolverConstraint& row, double impulse);
+  // Applies a row's impulse to one of its sides (a multibody link, or a solver body).
+  void apply_side_impulse(btMultiBody* multibody, int jacobian_index, int velocity_index,
+                          int solver_body, const btVector3& linear,
+                          const btVector3& angular_component, double impulse);
 
   std::unordered_map<const btCollisionObject*, ContactBody> contact_bodies_;
   // Start-of-substep joint velocities per multibody (6 base + dofs).

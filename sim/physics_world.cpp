@@ -140,21 +140,24 @@ BodyHandle PhysicsWorld::add_ground_plane(double height_m, const SurfaceProperti
   // A 100 m x 100 m slab rather than Bullet's infinite plane: the plane's infinite bounding box
   // overlaps every body in the broadphase, so each substep would test every link against it.
   const Eigen::Vector3d half_extents(50.0, 50.0, 0.5);
-  auto box = std::make_unique<btBoxShape>(to_bullet(half_extents));
-  box->setMargin(0.0);
-  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-  X_WB.translation() = Eigen::Vector3d(0.0, 0.0, height_m - half_extents.z());
-  return add_rigid_body(std::move(box), X_WB, 0.0, surface, /*mujoco_box=*/false);  // a plane
+  return add_fixed_box(Eigen::Vector3d(0.0, 0.0, height_m - half_extents.z()), half_extents,
+                       surface, /*mujoco_box=*/false);  // MuJoCo's floor is a plane
 }
 
 BodyHandle PhysicsWorld::add_static_box(const Eigen::Vector3d& p_WB,
                                         const Eigen::Vector3d& half_extents_m,
                                         const SurfaceProperties& surface) {
+  return add_fixed_box(p_WB, half_extents_m, surface, /*mujoco_box=*/true);
+}
+
+BodyHandle PhysicsWorld::add_fixed_box(const Eigen::Vector3d& p_WB,
+                                       const Eigen::Vector3d& half_extents_m,
+                                       const SurfaceProperties& surface, bool mujoco_box) {
   auto box = std::make_unique<btBoxShape>(to_bullet(half_extents_m));
   box->setMargin(0.0);
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.translation() = p_WB;
-  return add_rigid_body(std::move(box), X_WB, 0.0, surface, /*mujoco_box=*/true);
+  return add_rigid_body(std::move(box), X_WB, 0.0, surface, mujoco_box);
 }
 
 BodyHandle PhysicsWorld::add_free_box(const Eigen::Isometry3d& X_WB,

@@ -143,6 +143,9 @@ class PhysicsWorld {
   void remove_substep_listener(SubstepListener* listener);
 
  private:
+  // A static box; `mujoco_box`: a box for MuJoCo's contacts (ContactGeom::box), else a plane.
+  BodyHandle add_fixed_box(const Eigen::Vector3d& p_WB, const Eigen::Vector3d& half_extents_m,
+                           const SurfaceProperties& surface, bool mujoco_box);
   // `mujoco_box`: the body is a box for MuJoCo's contacts (ContactGeom::box).
   BodyHandle add_rigid_body(std::unique_ptr<btCollisionShape> shape, const Eigen::Isometry3d& X_WB,
                             double mass_kg, const SurfaceProperties& surface, bool mujoco_box);

@@ -222,8 +222,8 @@ Eigen::Vector2d RobotModel::mujoco_inverse_weight(int bullet_link, const Eigen::
   // Bullet's M^-1 needs the articulated inertias, which a forward-dynamics pass of zero length
   // computes without changing the state.
   btMultiBody& body = *multibody_;
-  body.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_r_, scratch_v_,
-                                                            scratch_m_, false, false, false);
+  body.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_r_, scratch_v_, scratch_m_,
+                                                            false, false, false);
   const int n = body.getNumDofs() + 6;
   std::vector<btScalar> jacobian(n), delta(n);
   const btVector3 zero(0, 0, 0);

@@ -21,9 +21,9 @@
 #include <stdexcept>
 
 #include "sim/bullet_conversions.h"
-#include "sim/mujoco_contact_solver.h"
 #include "sim/joint_limit_constraint.h"
 #include "sim/mesh_library.h"
+#include "sim/mujoco_contact_solver.h"
 
 namespace nsr::sim {
 namespace {
@@ -359,6 +359,7 @@ void Loader::compute_inertial_frame(Body& body, const std::string& element) cons
   Eigen::Matrix3d I_c =
       mp.inertia_about_L -
       mp.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+
   // Armature: a rotor inertia about the joint axis (a massless inertia, so no parallel-axis term).
   if (body.joint != nullptr) {
     auto armature = options_.joint_armature.find(body.joint->name);
@@ -370,7 +371,6 @@ void Loader::compute_inertial_frame(Body& body, const std::string& element) cons
       I_c += armature->second * a * a.transpose();
     }
   }
-
 
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(0.5 * (I_c + I_c.transpose()));
   Eigen::Matrix3d R = eigen.eigenvectors();
@@ -607,10 +607,12 @@ void Loader::register_mujoco_contacts(RobotModel& model, std::vector<MujocoColli
   for (MujocoCollider& entry : colliders) {
     // MuJoCo's invweight0 of the body, at its centre of mass (a Bullet link's origin).
     const double inverse_weight =
-        entry.link < 0 ? 0.0
-                       : model.mujoco_inverse_weight(
-                             entry.link,
-                             nsr::sim::to_eigen(multibody.getLink(entry.link).m_cachedWorldTransform.getOrigin()))[0];
+        entry.link < 0
+            ? 0.0
+            : model.mujoco_inverse_weight(
+                  entry.link,
+                  nsr::sim::to_eigen(
+                      multibody.getLink(entry.link).m_cachedWorldTransform.getOrigin()))[0];
     // The body's value, or a link's given one (geom_links: the body's link, then each part's).
     auto weight_of = [&](const std::string& link_name) {
       auto given = options_.contact_inverse_weights.find(link_name);

@@ -79,6 +79,35 @@ TEST(ContactMaterial, PyramidRegulariserIsMujocos) {
   EXPECT_NEAR(pyramid_edge_regulariser(pair, d, w), (1 - d) / d * w, 1e-15);
 }
 
+TEST(ContactMaterial, PyramidEdgesAreMujocosInOrder) {
+  // A finger on the table: condim 4, mu 1, torsion 0.05; the tangents along world y and x.
+  ContactPairParameters pair;
+  pair.friction = {1.0, 0.05, 0.01};
+  pair.condim = 4;
+  const Eigen::Vector3d n(0, 0, 1);
+  const std::array<Eigen::Vector3d, 2> t = contact_frame_tangents(n);
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  const std::array<PyramidEdge, 6> expected = {{{n + t[0], zero},
+                                                {n - t[0], zero},
+                                                {n + t[1], zero},
+                                                {n - t[1], zero},
+                                                {n, 0.05 * n},
+                                                {n, -0.05 * n}}};
+  ASSERT_EQ(pyramid_edge_count(pair.condim), 6);
+  for (int k = 0; k < 6; ++k) {
+    const PyramidEdge edge = pyramid_edge(pair, k, n, t);
+    EXPECT_TRUE(edge.linear.isApprox(expected[k].linear, 1e-15)) << k;
+    EXPECT_TRUE((edge.angular - expected[k].angular).isZero(1e-15)) << k;
+  }
+  // Rolling (condim 6) about the tangents; frictionless: the normal alone.
+  pair.condim = 6;
+  ASSERT_EQ(pyramid_edge_count(pair.condim), 10);
+  EXPECT_TRUE(pyramid_edge(pair, 7, n, t).angular.isApprox(-0.01 * t[0], 1e-15));
+  EXPECT_TRUE(pyramid_edge(pair, 8, n, t).angular.isApprox(0.01 * t[1], 1e-15));
+  pair.condim = 1;
+  EXPECT_TRUE(pyramid_edge(pair, 0, n, t).linear.isApprox(n, 1e-15));
+}
+
 TEST(ContactMaterial, TangentsCompleteTheNormal) {
   for (const Eigen::Vector3d& n : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, -1),
                                    Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0.6, 0.0, 0.8)}) {

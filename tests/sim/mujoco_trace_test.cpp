@@ -112,7 +112,7 @@ struct Replay {
   double mean_grip = 0.0, max_grip = 0.0;
   double mean_grip_from_start = 0.0;  // the path relative to its start (the setup's offset out)
   int max_grip_row = 0;
-  double final_object_xy = 0.0;  // the object's final position (x, y and z)
+  double final_object = 0.0;  // the object's final position (x, y and z)
 };
 
 Replay replay(const std::string& id, const std::string& name, const ReplayBounds& bounds) {
@@ -158,8 +158,7 @@ Replay replay(const std::string& id, const std::string& name, const ReplayBounds
     mean_relative += ((grip[k] - grip[0]) - (trace.grip[k] - trace.grip[0])).norm();
   mean_relative /= double(grip.size());
   r.mean_grip_from_start = mean_relative;
-  if (has_object)
-    r.final_object_xy = (object.back() - trace.object.back()).norm();
+  if (has_object) r.final_object = (object.back() - trace.object.back()).norm();
 
   // The report: summary, where the path first departs, and the rows.
   auto first_above = [&](const std::vector<double>& e, double threshold) {
@@ -175,12 +174,12 @@ Replay replay(const std::string& id, const std::string& name, const ReplayBounds
             << 1000 * r.grip_error[0] << " mm, mean with it removed " << 1000 * mean_relative
             << " mm";
   if (has_object)
-    std::cout << "; final object error " << 1000 * r.final_object_xy
+    std::cout << "; final object error " << 1000 * r.final_object
               << " mm; first row with object error above 5 mm: "
               << first_above(r.object_error, 0.005);
   std::cout << "\n";
   const bool failed = r.mean_grip > bounds.mean_grip || r.max_grip > bounds.max_grip ||
-                      r.final_object_xy > bounds.final_object;
+                      r.final_object > bounds.final_object;
   if (failed || std::getenv("NSR_TRACE_ROWS")) {
     std::cout << "  row  grip_err_mm  bullet_grip                  mujoco_grip"
               << (has_object ? "                  obj_err_mm  bullet_obj                  "
@@ -201,83 +200,73 @@ Replay replay(const std::string& id, const std::string& name, const ReplayBounds
   return r;
 }
 
-// Every trace, and its bounds where it does not meet the acceptance yet.
-const std::vector<std::pair<std::string, std::string>> kTraces = {
-    {"reach_demo", "FetchReach"},      {"reach_random_301", "FetchReach"},
-    {"push_demo", "FetchPush"},        {"push_random_302", "FetchPush"},
-    {"pick_random_303", "FetchPickAndPlace"}, {"slide_demo_b", "FetchSlide"}};
+// Every trace with its bounds. Where a trace does not meet the acceptance yet (mean 5 mm,
+// max 15 mm, object 15 mm) it is held to what it reaches, with the reason.
+struct TraceCase {
+  std::string name;
+  std::string id;
+  ReplayBounds bounds;
+  std::string why;  // where a bound is looser than the acceptance's, or tighter for the demos
+};
 
-void expect_within(const Replay& r, const ReplayBounds& bounds) {
-  ASSERT_FALSE(r.grip_error.empty());
-  EXPECT_LE(r.mean_grip, bounds.mean_grip);
-  EXPECT_LE(r.max_grip, bounds.max_grip) << "at row " << r.max_grip_row;
-  EXPECT_LE(r.final_object_xy, bounds.final_object);
-}
+const std::vector<TraceCase> kTraces = {
+    {"reach_demo",
+     "FetchReach",
+     {0.001, 0.002, 0.015},
+     "free space: 0.30 mm on average, 0.43 mm at worst"},
+    {"push_demo",
+     "FetchPush",
+     {0.0065, 0.008, 0.005},
+     "5.4 mm mean, 5.8 mm at worst, block 2.3 mm: the setup leaves the grip 5 mm from MuJoCo's "
+     "(FetchEnvSetup.InitialGripperPositions)"},
+    {"slide_demo_b",
+     "FetchSlide",
+     {0.005, 0.015, 0.022},
+     "2.7 mm mean, 6.1 mm at worst; the puck ends 17 mm off: the launch starts 6 mm off and the "
+     "puck rocks on one contact point"},
+    {"reach_random_301",
+     "FetchReach",
+     {0.0105, 0.019, 0.015},
+     "uniform random actions, fingers on and off the table: 8.7 mm mean, 16.0 mm at worst (with "
+     "Bullet's rigid contacts the error jumped by 10-20 mm at the first touch)"},
+    {"push_random_302",
+     "FetchPush",
+     {0.009, 0.015, 0.035},
+     "7.4 mm mean, 9.7 mm at worst; the block, struck by the fingers, ends 29 mm off"},
+    {"pick_random_303",
+     "FetchPickAndPlace",
+     {0.014, 0.026, 0.015},
+     "12.3 mm mean, 22.7 mm at worst; touches neither table nor block: it departs where the arm "
+     "reaches the edge of its workspace (row 21), the weld's free-space behaviour there"},
+};
 
-TEST(MujocoTrace, DataFilesAreTheProjectsOwn) {
+class MujocoTrace : public ::testing::TestWithParam<TraceCase> {};
+
+TEST(MujocoTraceData, FilesAreTheProjectsOwn) {
   // The numbers come from tests/data, never from outside the repository.
   EXPECT_EQ(kTraceDir.find("shared"), std::string::npos) << kTraceDir;
-  for (const auto& [name, id] : kTraces) {
-    const Trace trace = read_trace(kTraceDir + name + ".trace");
-    EXPECT_GT(trace.grip.size(), 50u) << name;
-    EXPECT_EQ(read_actions(kTraceDir + name + ".actions").size() + 1, trace.grip.size()) << name;
+  for (const TraceCase& c : kTraces) {
+    const Trace trace = read_trace(kTraceDir + c.name + ".trace");
+    EXPECT_GT(trace.grip.size(), 50u) << c.name;
+    EXPECT_EQ(read_actions(kTraceDir + c.name + ".actions").size() + 1, trace.grip.size())
+        << c.name;
   }
 }
 
-// The demos. Reach, in free space: 0.30 mm on average, 0.43 mm at worst. Push: 5.4 mm mean,
-// 5.8 mm at worst, the block 2.3 mm from MuJoCo's; not yet within the 5 mm mean, because the
-// setup leaves the grip 5 mm from MuJoCo's (FetchEnvSetup.InitialGripperPositions).
-TEST(MujocoTrace, ReachDemoFollowsMujocoGripPath) {
-  ReplayBounds bounds;
-  bounds.mean_grip = 0.001;
-  bounds.max_grip = 0.002;
-  expect_within(replay("FetchReach", "reach_demo", bounds), bounds);
+TEST_P(MujocoTrace, ReplayFromTheEnvsOwnStartFollowsMujoco) {
+  const TraceCase& c = GetParam();
+  SCOPED_TRACE(c.name + ": " + c.why);
+  const Replay r = replay(c.id, c.name, c.bounds);
+  ASSERT_FALSE(r.grip_error.empty());
+  EXPECT_LE(r.mean_grip, c.bounds.mean_grip);
+  EXPECT_LE(r.max_grip, c.bounds.max_grip) << "at row " << r.max_grip_row;
+  EXPECT_LE(r.final_object, c.bounds.final_object);
 }
 
-TEST(MujocoTrace, PushDemoFollowsMujocoGripPathAndBlock) {
-  ReplayBounds bounds;
-  bounds.mean_grip = 0.0065;
-  bounds.max_grip = 0.008;
-  bounds.final_object = 0.005;
-  expect_within(replay("FetchPush", "push_demo", bounds), bounds);
-}
-
-// The Slide launch: 2.7 mm mean, 6.1 mm at worst; the puck ends 17 mm from MuJoCo's (not yet
-// within 15 mm: the launch starts 6 mm off, and the puck rocks on one contact point).
-TEST(MujocoTrace, SlideDemoFollowsMujocoGripPathAndPuck) {
-  ReplayBounds bounds;
-  bounds.final_object = 0.022;
-  expect_within(replay("FetchSlide", "slide_demo_b", bounds), bounds);
-}
-
-// Uniform random actions, with the fingers on and off the table (MuJoCo's soft contacts let
-// them slide on; with Bullet's rigid contacts the error jumped by 10-20 mm at the first touch).
-// Reach: 8.7 mm mean, 16.0 mm at worst (not yet within 5 and 15 mm).
-TEST(MujocoTrace, ReachRandomActionsFollowMujoco) {
-  ReplayBounds bounds;
-  bounds.mean_grip = 0.0105;
-  bounds.max_grip = 0.019;
-  expect_within(replay("FetchReach", "reach_random_301", bounds), bounds);
-}
-
-// Push: 7.4 mm mean (not yet within 5 mm), 9.7 mm at worst; the block, struck by the fingers,
-// ends 29 mm from MuJoCo's (not yet within 15 mm).
-TEST(MujocoTrace, PushRandomActionsFollowMujoco) {
-  ReplayBounds bounds;
-  bounds.mean_grip = 0.009;
-  bounds.final_object = 0.035;
-  expect_within(replay("FetchPush", "push_random_302", bounds), bounds);
-}
-
-// PickAndPlace: 12.3 mm mean and 22.7 mm at worst (not yet within 5 and 15 mm). This path touches
-// neither the table nor the block: it departs where the arm reaches the edge of its workspace
-// (row 21), the weld's free-space behaviour there (docs/physics.md).
-TEST(MujocoTrace, PickRandomActionsFollowMujoco) {
-  ReplayBounds bounds;
-  bounds.mean_grip = 0.014;
-  bounds.max_grip = 0.026;
-  expect_within(replay("FetchPickAndPlace", "pick_random_303", bounds), bounds);
-}
+INSTANTIATE_TEST_SUITE_P(SharedTraces, MujocoTrace, ::testing::ValuesIn(kTraces),
+                         [](const ::testing::TestParamInfo<TraceCase>& info) {
+                           return info.param.name;
+                         });
 
 }  // namespace
 }  // namespace nsr::sim
