@@ -97,14 +97,18 @@ TEST(MujocoContacts, PushSetupPressesTheFingersIntoTheTableAsMujoco) {
   EXPECT_NEAR(c.cube_r_max, -0.00015, 0.00005);
   // The weld presses with about 86 kN (MuJoCo's weld force after setup).
   EXPECT_NEAR(c.finger_force_N, 86000.0, 10000.0);
-  // MuJoCo: grip z 0.413618 after setup, 0.4195 after the first step (the weld re-anchored).
+  // MuJoCo: grip z 0.413618 after setup; released by zero actions (the weld re-anchored at the
+  // pressed gripper) the fingers rise out of the table to 0.416591, 0.418461, 0.419438 and
+  // 0.419515 after 1-4 steps (fetch_mj trace push of four zero actions, MuJoCo 2.2.2).
   EXPECT_NEAR(env->initial_gripper_position().z(), 0.413618, 0.001);
   env->reset(std::uint64_t{0});
-  env->step(Eigen::Vector4d::Zero());
-  const double relaxed_z = env->robot().p_WGrip().z();
-  std::cout << "grip z after one zero step " << relaxed_z << " (MuJoCo 0.4195)\n";
-  // Here 0.4168: the fingers rise back only half as far in the first step (docs/physics.md).
-  EXPECT_NEAR(relaxed_z, 0.4195, 0.003);
+  const double mujoco_z[] = {0.416591, 0.418461, 0.419438, 0.419515};
+  for (double z : mujoco_z) {
+    env->step(Eigen::Vector4d::Zero());
+    const double relaxed_z = env->robot().p_WGrip().z();
+    std::cout << "grip z after a zero step " << relaxed_z << " (MuJoCo " << z << ")\n";
+    EXPECT_NEAR(relaxed_z, z, 0.0005);
+  }
 }
 
 TEST(MujocoContacts, FingersSlideOnTheTableUnderTheSetupPull) {

@@ -240,6 +240,9 @@ const std::vector<TraceCase> kTraces = {
      "reaches the edge of its workspace (row 21), the weld's free-space behaviour there"},
 };
 
+// How GoogleTest names a case in its output.
+void PrintTo(const TraceCase& c, std::ostream* out) { *out << c.name; }
+
 class MujocoTrace : public ::testing::TestWithParam<TraceCase> {};
 
 TEST(MujocoTraceData, FilesAreTheProjectsOwn) {
