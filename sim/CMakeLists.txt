@@ -18,6 +18,7 @@ add_library(nsr_sim
   scripted_policy.cpp
   single_point_contact.cpp
   soft_constraint.cpp
+  soft_joint_limit_constraint.cpp
   soft_weld_constraint.cpp
   urdf_loader.cpp
   vector_env.cpp

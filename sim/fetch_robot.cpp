@@ -7,6 +7,7 @@
 #include "sim/joint_spring_damper_constraint.h"
 #include "sim/mesh_library.h"
 #include "sim/physics_world.h"
+#include "sim/soft_joint_limit_constraint.h"
 #include "sim/soft_weld_constraint.h"
 #include "sim/urdf_loader.h"
 
@@ -48,6 +49,8 @@ UrdfLoadOptions fetch_load_options(const FetchRobotOptions& options) {
     load.locked_joints["r_gripper_finger_joint"] = 0.0;
     load.locked_joints["l_gripper_finger_joint"] = 0.0;
   }
+  // The arm's limits are MuJoCo's soft ones (solreflimit, solimplimit at MuJoCo's defaults).
+  for (const char* joint : kFetchArmJointNames) load.soft_limit_joints.insert(joint);
   for (const char* joint : kFetchArmJointNames) load.joint_armature[joint] = kArmArmature;
   load.joint_armature["forearm_roll_joint"] = kForearmRollArmature;
   load.excluded_collision_pairs = {{"r_gripper_finger_link", "l_gripper_finger_link"},
@@ -136,11 +139,21 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
 
   weld_ = std::make_unique<SoftWeldConstraint>(*model_, gripper_frame_, kWeldParameters);
   world_.add_multibody_constraint(weld_.get());
+
+  // The arm's soft limits.
+  std::vector<int> limited;
+  for (int joint : arm_joint_indices_)
+    if (model_->joints()[joint].has_limits) limited.push_back(joint);
+  arm_limits_ =
+      std::make_unique<SoftJointLimitConstraint>(*model_, limited, SoftConstraintParameters{});
+  world_.add_multibody_constraint(arm_limits_.get());
 }
 
 FetchRobot::~FetchRobot() {
   world_.remove_multibody_constraint(weld_.get());
   if (finger_drive_) world_.remove_multibody_constraint(finger_drive_.get());
+  world_.remove_multibody_constraint(arm_limits_.get());
+  arm_limits_.reset();
   weld_.reset();
   finger_drive_.reset();
   arm_damping_.reset();
@@ -202,6 +215,7 @@ void FetchRobot::restore(const JointState& state) {
   model_->set_joint_state(state);
   model_->clear_warm_start();
   clear_applied_impulses(*weld_);
+  clear_applied_impulses(*arm_limits_);
   weld_->set_target(downward_target(X_WGripper().translation()));
   if (finger_drive_) {
     clear_applied_impulses(*finger_drive_);

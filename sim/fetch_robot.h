@@ -17,6 +17,7 @@ class PhysicsWorld;
 class SoftWeldConstraint;
 class JointSpringDamperConstraint;
 class JointDampingForces;
+class SoftJointLimitConstraint;
 
 // ---------------------------------------------------------------------------------------------
 // Options
@@ -130,6 +131,7 @@ class FetchRobot {
   std::unique_ptr<RobotModel> model_;
   std::unique_ptr<SoftWeldConstraint> weld_;
   std::unique_ptr<JointDampingForces> arm_damping_;
+  std::unique_ptr<SoftJointLimitConstraint> arm_limits_;  // MuJoCo's soft limits of the arm
   std::unique_ptr<JointSpringDamperConstraint> finger_drive_;
   std::array<int, 7> arm_joint_indices_{};           // indices into model_->joints()
   std::array<int, 2> finger_joint_indices_{-1, -1};  // (r, l); -1 when blocked

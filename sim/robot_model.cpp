@@ -160,7 +160,7 @@ void RobotModel::update_kinematics() {
 
 void RobotModel::project_joint_limits() {
   for (const JointInfo& joint : joints_) {
-    if (!joint.has_limits) continue;
+    if (!joint.has_limits || joint.soft_limits) continue;
     const double q = multibody_->getJointPos(joint.bullet_link);
     const double qdot = multibody_->getJointVel(joint.bullet_link);
     if (q < joint.lower) {

@@ -40,6 +40,7 @@ struct JointInfo {
   double upper = 0.0;       // rad or m
   double damping = 0.0;     // URDF <dynamics damping> (N m s/rad or N s/m)
   double effort = 0.0;      // URDF effort limit (informational)
+  bool soft_limits = false;  // limits modelled by a soft constraint: no hard limit, no projection
 };
 
 // A named frame rigidly attached to one Bullet body: every URDF link becomes one (links joined

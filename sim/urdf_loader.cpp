@@ -511,11 +511,13 @@ std::unique_ptr<RobotModel> Loader::load() {
         info.effort = joint.limits->effort;
       }
       if (joint.dynamics) info.damping = joint.dynamics->damping;
+      info.soft_limits = info.has_limits && options_.soft_limit_joints.count(joint.name) > 0;
       model->add_joint(info);
       if (info.has_limits) {
         if (info.lower > info.upper)
           fail("joint '" + joint.name + "'", "lower limit above upper limit");
-        model->add_constraint(new JointLimitConstraint(multibody, link, info.lower, info.upper));
+        if (!info.soft_limits)
+          model->add_constraint(new JointLimitConstraint(multibody, link, info.lower, info.upper));
       }
     }
 

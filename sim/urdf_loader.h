@@ -5,7 +5,8 @@
 //   listed in `locked_joints`) merge the child into its parent body, whose mass, centre of mass
 //   and inertia are combined; every URDF link stays available as a named frame;
 // - inertias come from the URDF (full tensor, diagonalised), never from the collision shapes;
-// - joint limits become btMultiBodyJointLimitConstraint; damping is recorded in JointInfo;
+// - joint limits become btMultiBodyJointLimitConstraint (except soft_limit_joints, which the
+//   caller models); damping is recorded in JointInfo;
 // - mesh, box, cylinder and sphere geometry with origins and scale; meshes are collided as
 //   convex hulls; mesh paths are relative to the URDF or package://NAME/...;
 // - parent-child bodies never collide, nor do the named pairs of `excluded_collision_pairs`.
@@ -13,6 +14,7 @@
 #include <Eigen/Geometry>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,6 +39,9 @@ struct UrdfLoadOptions {
   Eigen::Isometry3d X_WRoot = Eigen::Isometry3d::Identity();
   // Moving joints held at a position: they are turned into fixed joints at that value.
   std::map<std::string, double> locked_joints;
+  // Limited joints whose limits the caller models itself (JointInfo::soft_limits, e.g. with
+  // sim/soft_joint_limit_constraint): they get no hard limit constraint and no projection.
+  std::set<std::string> soft_limit_joints;
   // Rotor inertia (armature, kg m^2) added about a revolute joint's axis to its child body, as
   // MuJoCo's joint armature (approximated: Bullet has none; see docs/physics.md).
   std::map<std::string, double> joint_armature;

@@ -29,3 +29,4 @@ nsr_add_sim_test(free_body_damping_test free_body_damping_test.cpp)
 # MuJoCo's contact parameters and soft pyramidal contacts.
 nsr_add_sim_test(contact_material_test contact_material_test.cpp)
 nsr_add_sim_test(mujoco_contact_solver_test mujoco_contact_solver_test.cpp)
+nsr_add_sim_test(soft_joint_limit_constraint_test soft_joint_limit_constraint_test.cpp)

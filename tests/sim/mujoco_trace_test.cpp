@@ -226,18 +226,20 @@ const std::vector<TraceCase> kTraces = {
      "puck rocks on one contact point"},
     {"reach_random_301",
      "FetchReach",
-     {0.0105, 0.019, 0.015},
-     "uniform random actions, fingers on and off the table: 8.7 mm mean, 16.0 mm at worst (with "
-     "Bullet's rigid contacts the error jumped by 10-20 mm at the first touch)"},
+     {0.005, 0.015, 0.015},
+     "uniform random actions, fingers on and off the table, shoulder_lift past its limit as far "
+     "as MuJoCo's soft limit lets it: 1.2 mm mean, 3.8 mm at worst (10.4 and 18.3 mm with rigid "
+     "contacts and hard limits)"},
     {"push_random_302",
      "FetchPush",
-     {0.009, 0.015, 0.035},
-     "7.4 mm mean, 9.7 mm at worst; the block, struck by the fingers, ends 29 mm off"},
+     {0.008, 0.015, 0.035},
+     "7.3 mm mean, 9.7 mm at worst (the setup leaves the grip 5 mm off); the block, struck by the "
+     "fingers, ends 29 mm off"},
     {"pick_random_303",
      "FetchPickAndPlace",
-     {0.014, 0.026, 0.015},
-     "12.3 mm mean, 22.7 mm at worst; touches neither table nor block: it departs where the arm "
-     "reaches the edge of its workspace (row 21), the weld's free-space behaviour there"},
+     {0.005, 0.015, 0.015},
+     "4.3 mm mean, 9.5 mm at worst, at the edge of the workspace: shoulder_lift past its limit as "
+     "far as MuJoCo's soft limit lets it (12.3 and 22.7 mm with a hard limit)"},
 };
 
 // How GoogleTest names a case in its output.

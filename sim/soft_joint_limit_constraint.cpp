@@ -1,0 +1,98 @@
+#include "sim/soft_joint_limit_constraint.h"
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+
+#include <stdexcept>
+
+#include "sim/island_id.h"
+#include "sim/robot_model.h"
+
+namespace nsr::sim {
+
+// ---------------------------------------------------------------------------------------------
+// Construction
+// ---------------------------------------------------------------------------------------------
+
+SoftJointLimitConstraint::SoftJointLimitConstraint(RobotModel& robot, std::vector<int> joints,
+                                                   const SoftConstraintParameters& parameters)
+    // One row per joint at most (a joint is past one of its limits at a time); body B = body A
+    // with an all-zero Jacobian: the rows act within the robot only.
+    : btMultiBodyConstraint(&robot.multibody(), &robot.multibody(),
+                            joints.empty() ? -1 : robot.joints().at(joints.front()).bullet_link, -1,
+                            static_cast<int>(joints.size()), false, MULTIBODY_CONSTRAINT_LIMIT),
+      robot_(robot),
+      joints_(std::move(joints)),
+      parameters_(parameters),
+      start_velocities_(joints_.size(), 0.0),
+      inverse_weights_(joints_.size(), 0.0) {
+  if (joints_.empty()) throw std::invalid_argument("SoftJointLimitConstraint: no joints");
+  for (int joint : joints_)
+    if (!robot_.joints().at(joint).has_limits)
+      throw std::invalid_argument("soft joint limit: joint '" + robot_.joints()[joint].name +
+                                  "' has no limits");
+  m_maxAppliedImpulse = SIMD_INFINITY;
+  finalizeMultiDof();
+  robot_.world().add_substep_listener(this);
+}
+
+SoftJointLimitConstraint::~SoftJointLimitConstraint() {
+  robot_.world().remove_substep_listener(this);
+}
+
+void SoftJointLimitConstraint::finalizeMultiDof() {
+  allocateJacobiansMultiDof();  // zero-filled; the rows set their own entry
+  m_numDofsFinalized = m_jacSizeBoth;
+}
+
+int SoftJointLimitConstraint::getIslandIdA() const {
+  return multibody_island_id(*m_bodyA, m_linkA);
+}
+
+int SoftJointLimitConstraint::getIslandIdB() const { return getIslandIdA(); }
+
+// ---------------------------------------------------------------------------------------------
+// Per substep
+// ---------------------------------------------------------------------------------------------
+
+void SoftJointLimitConstraint::before_substep(double) {
+  for (std::size_t i = 0; i < joints_.size(); ++i)
+    start_velocities_[i] = robot_.joint_velocity(joints_[i]);
+}
+
+void SoftJointLimitConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
+                                                    btMultiBodyJacobianData& data,
+                                                    const btContactSolverInfo& info) {
+  if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+  const double dt = info.m_timeStep;
+  const btVector3 zero(0, 0, 0);
+  for (int row = 0; row < getNumRows(); ++row) {
+    const JointInfo& joint = robot_.joints()[joints_[row]];
+    btScalar* jacobian = jacobianA(row);
+    // MuJoCo's dof_invweight0, once: (M^-1)_ii, the joint's mobility under a unit force.
+    if (inverse_weights_[row] <= 0) {
+      for (int i = 0; i < m_jacSizeA; ++i) jacobian[i] = i == joint.velocity_index ? 1 : 0;
+      std::vector<btScalar> delta(m_jacSizeA);
+      m_bodyA->calcAccelerationDeltasMultiDof(jacobian, delta.data(), data.scratch_r,
+                                              data.scratch_v);
+      inverse_weights_[row] = delta[joint.velocity_index];
+    }
+    // The violated side: r = q - lower (pushing up) or upper - q (pushing down), active below 0.
+    const double q = robot_.joint_position(joints_[row]);
+    const double sign = q < joint.lower ? 1.0 : -1.0;
+    const double r = sign > 0 ? q - joint.lower : joint.upper - q;
+    if (!(r < 0)) continue;
+    for (int i = 0; i < m_jacSizeA; ++i) jacobian[i] = i == joint.velocity_index ? sign : 0;
+
+    btMultiBodySolverConstraint& solver_row = rows.expandNonInitializing();
+    const double v_now = fillMultiBodyConstraint(solver_row, data, jacobian, jacobianB(row), zero,
+                                                 zero, zero, zero, 0.0, info, 0.0, SIMD_INFINITY);
+    solver_row.m_orgConstraint = this;
+    solver_row.m_orgDofIndex = row;
+    const double d = parameters_.impedance(r);
+    const double v = sign * start_velocities_[row];
+    const double a_ref = -parameters_.damping() * v - parameters_.stiffness() * d * r;
+    pose_soft_row(solver_row, v + dt * a_ref, v_now, (1.0 - d) / d * inverse_weights_[row]);
+  }
+}
+
+}  // namespace nsr::sim
