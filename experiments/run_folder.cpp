@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace nsr::experiments {
 
@@ -48,7 +49,46 @@ std::string now_iso8601() {
   return text;
 }
 
+// `text` without surrounding blanks.
+std::string trimmed(const std::string& text) {
+  const std::size_t first = text.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return {};
+  return text.substr(first, text.find_last_not_of(" \t\r") - first + 1);
+}
+
 }  // namespace
+
+std::string cpu_model_from_cpuinfo(const std::string& cpuinfo) {
+  // The keys in order of preference: x86's, then those of ARM and other kernels.
+  for (const std::string wanted : {"model name", "Model", "Hardware", "cpu model"}) {
+    std::istringstream lines(cpuinfo);
+    std::string line;
+    while (std::getline(lines, line)) {
+      const std::size_t colon = line.find(':');
+      if (colon == std::string::npos || trimmed(line.substr(0, colon)) != wanted) continue;
+      const std::string value = trimmed(line.substr(colon + 1));
+      if (!value.empty()) return value;
+    }
+  }
+  return "unknown";
+}
+
+std::string read_cpu_model() {
+  std::ifstream file("/proc/cpuinfo");
+  if (!file) return "unknown";
+  std::ostringstream text;
+  text << file.rdbuf();
+  return cpu_model_from_cpuinfo(text.str());
+}
+
+std::string yaml_quoted(const std::string& text) {
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    if (static_cast<unsigned char>(c) >= 0x20) quoted += c;
+  }
+  return quoted + "\"";
+}
 
 GitState read_git_state(const std::filesystem::path& repository) {
   GitState state;
@@ -91,6 +131,8 @@ void RunFolder::create(const ExperimentConfig& config, const GitState& git, int 
            << "git_dirty: " << (git.known ? (git.dirty ? "true" : "false") : "unknown") << "\n"
            << "started: " << now_iso8601() << "\n"
            << "host: " << host << "\n"
+           << "cpu: " << yaml_quoted(read_cpu_model()) << "\n"
+           << "cpu_count: " << std::thread::hardware_concurrency() << "\n"
            << "processes: " << processes << "\n"
            << "workers_per_process: " << config.workers << "\n"
            << "episodes_per_epoch: " << episodes_per_epoch

@@ -1,7 +1,8 @@
 #pragma once
 // The folder of one training run, runs/<name>/seed<k>/, and what lives in it:
 //   config.yaml        the resolved config (every key), written when the run starts
-//   metadata.yaml      the project's git commit and whether the tree was dirty, host, start time
+//   metadata.yaml      the project's git commit and whether the tree was dirty, host, CPU model
+//                      and count, start time
 //   progress.csv       one row per cycle (experiments/progress_log)
 //   tensorboard/       TensorBoard event files with the same scalars
 //   checkpoint.ckpt    the latest checkpoint (rank r > 0 of an MPI run: checkpoint.rank<r>.ckpt)
@@ -25,6 +26,17 @@ struct GitState {
 
 // Asks git about the repository at `repository` (the project's source folder).
 GitState read_git_state(const std::filesystem::path& repository);
+
+// The CPU model in the text of a /proc/cpuinfo: the value of its first "model name" line (x86),
+// else of its first "Model", "Hardware" or "cpu model" line; "unknown" when there is none.
+std::string cpu_model_from_cpuinfo(const std::string& cpuinfo);
+
+// This machine's CPU model (cpu_model_from_cpuinfo of /proc/cpuinfo; "unknown" without it).
+std::string read_cpu_model();
+
+// `text` as a double-quoted YAML scalar (backslashes and quotes escaped, control characters
+// dropped), e.g. for the CPU model in metadata.yaml.
+std::string yaml_quoted(const std::string& text);
 
 // One run's folder.
 class RunFolder {

@@ -162,7 +162,8 @@ class ProgressReader {
     point.epoch = integer(fields[columns_.epoch], "epoch");
     point.cycle = integer(fields[columns_.cycle], "cycle");
     point.env_steps = integer(fields[columns_.env_steps], "env_steps");
-    run.final_time_total_s = number(fields[columns_.time_total_s], "time_total_s");
+    point.time_total_s = number(fields[columns_.time_total_s], "time_total_s");
+    run.final_time_total_s = point.time_total_s;
     const std::string_view success = fields[columns_.success_rate];
     if (success.empty()) return;
     point.success_rate = number(success, "success_rate");

@@ -33,6 +33,7 @@ struct EvaluationPoint {
   std::int64_t cycle = 0;      // the global cycle index, from 0
   std::int64_t env_steps = 0;  // training env steps so far
   double success_rate = 0.0;   // the evaluation's result
+  double time_total_s = 0.0;   // the run's wall time when the row was written
 };
 
 // What a plot needs of one run folder.

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "experiments/cli/arguments.h"
+#include "experiments/cli/campaign_command.h"
 #include "experiments/cli/demo_command.h"
 #include "experiments/cli/eval_command.h"
 #include "experiments/cli/fk_command.h"
@@ -109,6 +110,8 @@ int run_nsr_unguarded(int argc, char** argv, std::ostream& out, std::ostream& er
   CLI::App* const eval = add_eval_command(app, eval_args);
   PlotArguments plot_args;
   CLI::App* const plot = add_plot_command(app, plot_args);
+  CampaignArguments campaign_args;
+  CLI::App* const campaign = add_campaign_command(app, campaign_args);
 
   // No command at all: the help, as a usage error.
   if (argc <= 1) {
@@ -151,6 +154,7 @@ int run_nsr_unguarded(int argc, char** argv, std::ostream& out, std::ostream& er
     if (render->parsed()) return run_render_command(render_args, out);
     if (eval->parsed()) return run_eval_command(eval_args, out);
     if (plot->parsed()) return run_plot_command(plot_args, out, err);
+    if (campaign->parsed()) return run_campaign_command(campaign_args, out, err);
     return report(err, prefix, "no command ran (see nsr --help)", kUsageExitCode);
   } catch (const UsageError& e) {
     return report(err, prefix, e.what(), kUsageExitCode);

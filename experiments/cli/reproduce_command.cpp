@@ -1,7 +1,5 @@
 #include "experiments/cli/reproduce_command.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <filesystem>
@@ -11,6 +9,7 @@
 #include "experiments/cli/plot_command.h"
 #include "experiments/cli/sweep_command.h"
 #include "experiments/experiment_config.h"
+#include "experiments/paper_profile.h"
 #include "experiments/run_folder.h"
 
 namespace nsr::cli {
@@ -19,60 +18,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// experiments/paper/ of the project.
-fs::path paper_folder() { return fs::path(NSR_DATA_DIR) / "experiments" / "paper"; }
-
-// The names of the folders (figures) or files (profiles, without .yaml) in `folder`.
-std::vector<std::string> names_in(const fs::path& folder, bool directories) {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(folder)) {
-    if (directories && entry.is_directory() && entry.path().filename() != "profiles")
-      names.push_back(entry.path().filename().string());
-    if (!directories && entry.path().extension() == ".yaml")
-      names.push_back(entry.path().stem().string());
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
 // "a, b, c".
 std::string joined(const std::vector<std::string>& names) {
   std::string text;
   for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
   return text;
-}
-
-// A profile: its seed count and its overrides.
-struct Profile {
-  int seeds = 1;
-  std::vector<std::string> overrides;
-};
-
-// Reads experiments/paper/profiles/<name>.yaml: `seeds: N` and run keys as overrides (which the
-// config loader checks, naming the override).
-Profile read_profile(const fs::path& file) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(file.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-  if (!root.IsMap()) throw std::runtime_error(file.string() + ": expected a map of keys");
-  Profile profile;
-  for (const auto& entry : root) {
-    const std::string key = entry.first.as<std::string>();
-    if (!entry.second.IsScalar())
-      throw std::runtime_error(file.string() + ":" + std::to_string(entry.first.Mark().line + 1) +
-                               ": key '" + key + "': expected a single value");
-    if (key == "seeds") {
-      profile.seeds = entry.second.as<int>();
-      if (profile.seeds < 1)
-        throw std::runtime_error(file.string() + ": key 'seeds': must be at least 1");
-    } else {
-      profile.overrides.push_back(key + "=" + entry.second.Scalar());
-    }
-  }
-  return profile;
 }
 
 }  // namespace
@@ -90,28 +40,25 @@ CLI::App* add_reproduce_command(CLI::App& app, ReproduceArguments& args) {
 }
 
 int run_reproduce_command(const ReproduceArguments& args, std::ostream& out, std::ostream& err) {
-  const fs::path figure_folder = paper_folder() / args.figure;
+  const fs::path figure_folder = experiments::paper_folder() / args.figure;
   if (args.figure.empty() || args.figure.find('/') != std::string::npos ||
       !fs::is_directory(figure_folder) || args.figure == "profiles")
     throw UsageError("unknown figure '" + args.figure +
-                     "' (known: " + joined(names_in(paper_folder(), true)) + ")");
-  const fs::path profile_file = paper_folder() / "profiles" / (args.profile + ".yaml");
-  if (args.profile.empty() || !fs::exists(profile_file))
+                     "' (known: " + joined(experiments::paper_names(false)) + ")");
+  const fs::path profile_file = experiments::paper_profile_file(args.profile);
+  if (profile_file.empty())
     throw UsageError("unknown profile '" + args.profile +
-                     "' (known: " + joined(names_in(paper_folder() / "profiles", false)) + ")");
+                     "' (known: " + joined(experiments::paper_names(true)) + ")");
   if (args.jobs < 1) throw UsageError("--jobs must be at least 1");
-  const Profile profile = read_profile(profile_file);
+  const experiments::PaperProfile profile = experiments::read_paper_profile(profile_file);
   const std::string runs_dir = (fs::path(args.runs_dir) / args.profile).string();
   const std::string figure_file =
       args.out.empty() ? "figures/" + args.figure + "_" + args.profile + ".png" : args.out;
 
   // Every config of the figure, each swept over the profile's seeds.
-  std::vector<std::string> configs;
-  for (const auto& entry : fs::directory_iterator(figure_folder))
-    if (entry.path().extension() == ".yaml") configs.push_back(entry.path().string());
-  std::sort(configs.begin(), configs.end());
   std::vector<std::string> run_dirs;
-  for (const std::string& config_file : configs) {
+  for (const fs::path& config_path : experiments::configs_in(figure_folder)) {
+    const std::string config_file = config_path.string();
     SweepArguments sweep;
     sweep.positional = {config_file};
     sweep.positional.insert(sweep.positional.end(), profile.overrides.begin(),

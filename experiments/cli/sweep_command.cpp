@@ -1,6 +1,7 @@
 #include "experiments/cli/sweep_command.h"
 
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -141,6 +142,7 @@ pid_t start_child(const std::string& program, const std::vector<std::string>& ar
   std::vector<char*> argv = c_strings(words);
   std::vector<char*> envp = c_strings(variables);
   const std::string exec_failed = "nsr sweep: cannot run " + program + "\n";
+  const pid_t sweep_pid = ::getpid();
 
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -148,6 +150,10 @@ pid_t start_child(const std::string& program, const std::vector<std::string>& ar
     ::dup2(log, STDERR_FILENO);
     ::signal(SIGINT, SIG_DFL);
     ::signal(SIGTERM, SIG_DFL);
+    // When the sweep dies (even by SIGKILL) the run gets SIGINT: it checkpoints and stops
+    // instead of running on unwatched, where a sweep started again would run it twice.
+    ::prctl(PR_SET_PDEATHSIG, SIGINT);
+    if (::getppid() != sweep_pid) ::_exit(kInterruptedExitCode);  // it died before the prctl
     ::execve(program.c_str(), argv.data(), envp.data());
     [[maybe_unused]] const ssize_t written =
         ::write(STDERR_FILENO, exec_failed.data(), exec_failed.size());

@@ -28,7 +28,9 @@
 // Under mpirun (OMPI_COMM_WORLD_SIZE > 1) rank r runs the grid points i with i % size == r,
 // each rank J at a time; the children are started as plain processes (the MPI variables are
 // removed from their environment). Ctrl-C (SIGINT or SIGTERM) is passed on to the runs as
-// SIGINT: each checkpoints and stops, and the sweep exits with 130 once they all have.
+// SIGINT: each checkpoints and stops, and the sweep exits with 130 once they all have. A sweep
+// that dies otherwise (SIGKILL included) leaves no run behind: each gets SIGINT from the kernel
+// (PR_SET_PDEATHSIG) and checkpoints and stops, so the same command continues them.
 // Exit code: 0 when every run finished (or was skipped), 1 when any run failed, 2 for a bad
 // command line or config, 130 when stopped.
 

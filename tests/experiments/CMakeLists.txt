@@ -20,3 +20,8 @@ if(TARGET reproduce_command_test)
   add_dependencies(reproduce_command_test nsr)
   target_compile_definitions(reproduce_command_test PRIVATE NSR_PROGRAM="$<TARGET_FILE:nsr>")
 endif()
+# campaign_command_test too: a campaign's sweeps start the real program (and kill it).
+if(TARGET campaign_command_test)
+  add_dependencies(campaign_command_test nsr)
+  target_compile_definitions(campaign_command_test PRIVATE NSR_PROGRAM="$<TARGET_FILE:nsr>")
+endif()

@@ -1,8 +1,9 @@
 // Tests of `nsr sweep` (experiments/sweep, experiments/cli/sweep_command): the grid and its
 // errors, a parallel sweep over seeds and a --set option, skipping finished runs, continuing a
 // sweep that was killed (no duplicated or missing progress rows), restarting a run killed before
-// its first checkpoint, passing Ctrl-C on, and the share of an MPI rank. The sweeps run
-// in-process (run_nsr) or as a child process, and their runs are the built nsr (NSR_PROGRAM).
+// its first checkpoint, passing Ctrl-C on, stopping the runs of a sweep killed with SIGKILL, and
+// the share of an MPI rank. The sweeps run in-process (run_nsr) or as a child process, and their
+// runs are the built nsr (NSR_PROGRAM).
 
 #include "experiments/sweep.h"
 
@@ -412,6 +413,32 @@ TEST_F(SweepTest, InterruptIsPassedOnToTheRunsWhichCheckpointAndStop) {
   ASSERT_EQ(again.exit_code, 0) << again.out << again.err;
   EXPECT_EQ(count_of(again.out, "] resumed "), 2) << again.out;
   for (const int seed : {1, 2}) expect_complete_progress(run_folder("tiny", seed));
+}
+
+TEST_F(SweepTest, SweepKilledWithSigkillStopsItsRunAtACheckpoint) {
+  const std::vector<std::string> args{"--seeds", "1", "rollouts_per_worker=16"};
+  const fs::path folder = run_folder("tiny", 1);
+  const fs::path output = root_ / "killed_sweep.out";
+  const pid_t pid = start_sweep_process(args, output);
+  ASSERT_GT(pid, 0);
+  const bool running = wait_for(
+      [&] {
+        return RunFolder(folder).has_checkpoint() && complete_rows(folder / "progress.csv") >= 3;
+      },
+      30.0);
+  kill(pid, SIGKILL);  // the sweep only: the kernel passes SIGINT on to its run
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(running) << read_text(output);
+  EXPECT_TRUE(wait_for(
+      [&] { return read_text(folder / "train.log").find("stopped at cycle") != std::string::npos; },
+      30.0))
+      << read_text(folder / "train.log");
+  EXPECT_FALSE(RunFolder(folder).finished());
+  const RunResult again = sweep(args);
+  ASSERT_EQ(again.exit_code, 0) << again.out << again.err;
+  EXPECT_NE(again.out.find("] resumed   " + folder.string()), std::string::npos) << again.out;
+  expect_complete_progress(folder);
 }
 
 TEST_F(SweepTest, UnderMpirunEachRankRunsItsShare) {

@@ -77,11 +77,12 @@ TEST_F(TrainCommandTest, ARunWritesItsFolder) {
        {"config.yaml", "metadata.yaml", "progress.csv", "checkpoint.ckpt", "train.log", "finished"})
     EXPECT_TRUE(fs::exists(run_folder() / file)) << file;
   EXPECT_EQ(cycles_of(run_folder() / "progress.csv"), first_cycles(4));
-  // The metadata names the project's commit and whether the tree was dirty.
+  // The metadata names the project's commit, whether the tree was dirty, and the CPU.
   std::ifstream metadata(run_folder() / "metadata.yaml");
   const std::string text((std::istreambuf_iterator<char>(metadata)), {});
   EXPECT_NE(text.find("git_commit: "), std::string::npos);
   EXPECT_NE(text.find("git_dirty: "), std::string::npos);
+  EXPECT_NE(text.find("cpu: "), std::string::npos);  // the CPU model, for the results' wall-clock
   // TensorBoard has the same success rates as progress.csv.
   int success_scalars = 0;
   for (const auto& scalar : experiments::read_tensorboard_scalars(run_folder() / "tensorboard"))

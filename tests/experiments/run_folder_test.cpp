@@ -1,0 +1,59 @@
+// Tests of experiments/run_folder: the CPU model read from /proc/cpuinfo texts, YAML quoting,
+// and a new run's metadata.yaml (commit, dirty flag, host, CPU model and count).
+
+#include "experiments/run_folder.h"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "tests/experiments/scratch_folder.h"
+
+namespace nsr::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(RunFolderTest, CpuModelFromCpuinfo) {
+  const std::string x86 =
+      "processor\t: 0\nvendor_id\t: GenuineIntel\nmodel\t\t: 85\n"
+      "model name\t: Intel(R) Xeon(R) Gold 6148 CPU @ 2.40GHz\nflags\t\t: fpu\n\n"
+      "processor\t: 1\nmodel name\t: Intel(R) Xeon(R) Gold 6148 CPU @ 2.40GHz\n";
+  EXPECT_EQ(cpu_model_from_cpuinfo(x86), "Intel(R) Xeon(R) Gold 6148 CPU @ 2.40GHz");
+  const std::string arm =
+      "processor\t: 0\nBogoMIPS\t: 48.00\nCPU part\t: 0xd0c\n\n"
+      "Model\t: Raspberry Pi 4 Model B Rev 1.4\n";
+  EXPECT_EQ(cpu_model_from_cpuinfo(arm), "Raspberry Pi 4 Model B Rev 1.4");
+  EXPECT_EQ(cpu_model_from_cpuinfo("processor\t: 0\nmodel name\t:\n"), "unknown");
+  EXPECT_EQ(cpu_model_from_cpuinfo(""), "unknown");
+  EXPECT_FALSE(read_cpu_model().empty());
+}
+
+TEST(RunFolderTest, YamlQuotedReadsBack) {
+  for (const std::string text : {"AMD EPYC 7B13", "a: b # c", "quote \" and \\ backslash", ""}) {
+    const YAML::Node node = YAML::Load("cpu: " + yaml_quoted(text));
+    EXPECT_EQ(node["cpu"].as<std::string>(), text) << yaml_quoted(text);
+  }
+}
+
+TEST(RunFolderTest, MetadataNamesTheCommitHostAndCpu) {
+  const fs::path folder = test_support::fresh_test_folder("nsr_run_folder_test");
+  ExperimentConfig config;
+  config.runs_dir = (folder / "runs").string();
+  config.name = "meta";
+  const RunFolder run(RunFolder::path_for(config));
+  run.create(config, GitState{"0123abcd", true, true}, 1);
+  const YAML::Node metadata = YAML::LoadFile(run.metadata_file().string());
+  EXPECT_EQ(metadata["git_commit"].as<std::string>(), "0123abcd");
+  EXPECT_EQ(metadata["git_dirty"].as<std::string>(), "true");
+  EXPECT_FALSE(metadata["host"].as<std::string>().empty());
+  EXPECT_EQ(metadata["cpu"].as<std::string>(), read_cpu_model());
+  EXPECT_EQ(metadata["cpu_count"].as<unsigned>(), std::thread::hardware_concurrency());
+  fs::remove_all(folder);
+}
+
+}  // namespace
+}  // namespace nsr::experiments
