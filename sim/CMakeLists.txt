@@ -10,6 +10,7 @@ add_library(nsr_sim
   joint_spring_damper_constraint.cpp
   mesh_library.cpp
   mujoco_contact_solver.cpp
+  mujoco_joint_inertia.cpp
   physics_world.cpp
   pick_and_place_policy.cpp
   push_policy.cpp

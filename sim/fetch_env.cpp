@@ -166,6 +166,7 @@ void FetchEnv::build_scene(const std::string& urdf_path) {
   options.urdf_path = urdf_path;
   options.p_WBase = config_.p_WBase;
   options.block_gripper = config_.block_gripper;
+  options.exact_mujoco_joints = config_.exact_mujoco_joints;
   robot_ = std::make_unique<FetchRobot>(*world_, options);
 }
 

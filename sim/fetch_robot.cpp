@@ -1,11 +1,14 @@
 #include "sim/fetch_robot.h"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "sim/joint_damping_forces.h"
 #include "sim/joint_spring_damper_constraint.h"
 #include "sim/mesh_library.h"
+#include "sim/mujoco_contact_solver.h"
+#include "sim/mujoco_joint_inertia.h"
 #include "sim/physics_world.h"
 #include "sim/soft_joint_limit_constraint.h"
 #include "sim/soft_weld_constraint.h"
@@ -21,6 +24,12 @@ namespace {
 // MuJoCo's joint armature on the arm (kg m^2), emulated as rotor inertia.
 constexpr double kArmArmature = 1.0;
 constexpr double kForearmRollArmature = 2.7538;
+constexpr double kFingerArmature = 100.0;  // MJCF robot0:fetchGripper joints (exact joints only)
+// MuJoCo 2.2.2's body_invweight0 (translation) of robot0:gripper_link in the benchmark's scene,
+// measured with ../shared/tools/mujoco_fetch (m->body_invweight0): at the body's centre of mass,
+// with the base's slide joints, which this model does not have (here 0.0426 at the centre of
+// mass without them). The weld's regulariser of all six rows (exact joints only).
+constexpr double kBenchmarkGripperInverseWeight = 0.04588;
 // forearm_roll has a spring of 10 N m/rad towards 0.
 constexpr double kForearmRollStiffness = 10.0;
 // The weld's solref (0.02, 1) and solimp (0.9, 0.95, 0.001).
@@ -51,8 +60,11 @@ UrdfLoadOptions fetch_load_options(const FetchRobotOptions& options) {
   }
   // The arm's limits are MuJoCo's soft ones (solreflimit, solimplimit at MuJoCo's defaults).
   for (const char* joint : kFetchArmJointNames) load.soft_limit_joints.insert(joint);
-  for (const char* joint : kFetchArmJointNames) load.joint_armature[joint] = kArmArmature;
-  load.joint_armature["forearm_roll_joint"] = kForearmRollArmature;
+  // The armature: as link inertia about the joint axis, unless it is exact (then in the solve).
+  if (!options.exact_mujoco_joints) {
+    for (const char* joint : kFetchArmJointNames) load.joint_armature[joint] = kArmArmature;
+    load.joint_armature["forearm_roll_joint"] = kForearmRollArmature;
+  }
   load.excluded_collision_pairs = {{"r_gripper_finger_link", "l_gripper_finger_link"},
                                    {"torso_lift_link", "torso_fixed_link"},
                                    {"torso_lift_link", "shoulder_pan_link"}};
@@ -119,7 +131,32 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
       drive.stiffness = kForearmRollStiffness;
     arm.push_back(drive);
   }
+  // Exact joints: the fingers' damping is explicit here too, and implicit below (MuJoCo's Euler).
+  if (options_.exact_mujoco_joints && !options_.block_gripper)
+    for (int joint : finger_joint_indices_) {
+      JointDrive drive;
+      drive.joint = joint;
+      drive.damping = model_->joints()[joint].damping;
+      arm.push_back(drive);
+    }
   arm_damping_ = std::make_unique<JointDampingForces>(*model_, arm);
+  if (options_.exact_mujoco_joints) {
+    // MuJoCo's armature on the diagonal of M and its implicit damping (sim/mujoco_joint_inertia).
+    std::vector<MujocoJointInertia::Joint> joints;
+    for (int joint : arm_joint_indices_) {
+      const JointInfo& info = model_->joints()[joint];
+      joints.push_back({info.velocity_index,
+                        info.name == "forearm_roll_joint" ? kForearmRollArmature : kArmArmature,
+                        info.damping});
+    }
+    if (!options_.block_gripper)
+      for (int joint : finger_joint_indices_)
+        joints.push_back({model_->joints()[joint].velocity_index, kFingerArmature,
+                          model_->joints()[joint].damping});
+    joint_inertia_ = std::make_unique<MujocoJointInertia>(model_->multibody(), std::move(joints),
+                                                          world_.settings().timestep_s);
+    world_.contact_solver().add_joint_inertia(joint_inertia_.get());
+  }
 
   // Fingers: MuJoCo position actuators (kp 30000) with the joints' damping, solved implicitly.
   if (!options_.block_gripper) {
@@ -128,7 +165,8 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
       JointDrive drive;
       drive.joint = joint;
       drive.stiffness = kFingerStiffness_N_m;
-      drive.damping = model_->joints()[joint].damping;
+      // (With exact joints the damping is the joint's own, above, not the servo's.)
+      drive.damping = options_.exact_mujoco_joints ? 0.0 : model_->joints()[joint].damping;
       drive.lower_limit = model_->joints()[joint].lower;
       drive.upper_limit = model_->joints()[joint].upper;
       fingers.push_back(drive);
@@ -137,7 +175,12 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
     world_.add_multibody_constraint(finger_drive_.get());
   }
 
-  weld_ = std::make_unique<SoftWeldConstraint>(*model_, gripper_frame_, kWeldParameters);
+  SoftWeldOptions weld;
+  if (options_.exact_mujoco_joints) {
+    weld.mujoco_orientation_rows = true;
+    weld.translation_inverse_weight = kBenchmarkGripperInverseWeight;
+  }
+  weld_ = std::make_unique<SoftWeldConstraint>(*model_, gripper_frame_, kWeldParameters, weld);
   world_.add_multibody_constraint(weld_.get());
 
   // The arm's soft limits.
@@ -150,6 +193,7 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
 }
 
 FetchRobot::~FetchRobot() {
+  if (joint_inertia_) world_.contact_solver().remove_joint_inertia(joint_inertia_.get());
   world_.remove_multibody_constraint(weld_.get());
   if (finger_drive_) world_.remove_multibody_constraint(finger_drive_.get());
   world_.remove_multibody_constraint(arm_limits_.get());
@@ -209,6 +253,22 @@ Eigen::Isometry3d downward_target(const Eigen::Vector3d& p_WT) {
   return X_WT;
 }
 
+// mocap_set_action: the mocap body is put on gripper_link, moved by the action, and its
+// quaternion gets (1, 0, 1, 0) added element-wise, which MuJoCo normalises: the target
+// orientation is normalise(q_G + sqrt(2) q_down), 41 % of the way from q_down to the gripper's
+// (not q_down itself).
+Eigen::Isometry3d mocap_target(const Eigen::Isometry3d& X_WG, const Eigen::Vector3d& offset_W) {
+  const Eigen::Quaterniond q_down = FetchRobot::gripper_down_orientation();
+  Eigen::Quaterniond q_G(X_WG.linear());
+  if (q_G.coeffs().dot(q_down.coeffs()) < 0) q_G.coeffs() *= -1.0;  // MuJoCo's xquat is near q_down
+  Eigen::Quaterniond q_T(q_G.coeffs() + std::sqrt(2.0) * q_down.coeffs());
+  q_T.normalize();
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.linear() = q_T.toRotationMatrix();
+  X_WT.translation() = X_WG.translation() + offset_W;
+  return X_WT;
+}
+
 }  // namespace
 
 void FetchRobot::restore(const JointState& state) {
@@ -243,7 +303,10 @@ void FetchRobot::setup(double gripper_extra_height_m,
 void FetchRobot::set_action(const Eigen::Vector4d& action) {
   const Eigen::Vector4d a = action.cwiseMax(-1.0).cwiseMin(1.0);
   // Re-anchor the weld at the gripper's current pose, then offset it (never accumulate).
-  weld_->set_target(downward_target(X_WGripper().translation() + kActionScale_m * a.head<3>()));
+  const Eigen::Vector3d offset_W = kActionScale_m * a.head<3>();
+  weld_->set_target(options_.exact_mujoco_joints
+                        ? mocap_target(X_WGripper(), offset_W)
+                        : downward_target(X_WGripper().translation() + offset_W));
   // As MuJoCo: the control is clipped to [0, 0.2]; the joint limit [0, 0.05] stops the finger.
   if (options_.block_gripper) return;
   for (int f = 0; f < 2; ++f) {

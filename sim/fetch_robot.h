@@ -18,6 +18,7 @@ class SoftWeldConstraint;
 class JointSpringDamperConstraint;
 class JointDampingForces;
 class SoftJointLimitConstraint;
+class MujocoJointInertia;
 
 // ---------------------------------------------------------------------------------------------
 // Options
@@ -40,6 +41,13 @@ struct FetchRobotOptions {
   // env steps arm links never touch each other (tests/sim/fetch_robot_test.cpp checks it), yet
   // testing their ~15 close pairs costs 40 % of a step, so by default they are not tested.
   bool arm_self_collision = false;
+
+  // MuJoCo's joint dynamics and weld exactly (docs/physics.md): the armature on the diagonal of
+  // the joint-space inertia and the joint damping implicit (sim/mujoco_joint_inertia) for the arm
+  // and the fingers (MJCF armature 100, damping 1000), the weld's rows as MuJoCo 2.2.2's
+  // (SoftWeldOptions) and the mocap's orientation as mocap_set_action leaves it. false: the
+  // earlier approximation (the armature as link inertia, the rotation-vector weld to q_down).
+  bool exact_mujoco_joints = false;
 
   // Path of the project's robots/fetch.urdf (from the build's data folder).
   static std::string default_fetch_urdf_path();
@@ -131,6 +139,7 @@ class FetchRobot {
   std::unique_ptr<RobotModel> model_;
   std::unique_ptr<SoftWeldConstraint> weld_;
   std::unique_ptr<JointDampingForces> arm_damping_;
+  std::unique_ptr<MujocoJointInertia> joint_inertia_;     // exact_mujoco_joints only
   std::unique_ptr<SoftJointLimitConstraint> arm_limits_;  // MuJoCo's soft limits of the arm
   std::unique_ptr<JointSpringDamperConstraint> finger_drive_;
   std::array<int, 7> arm_joint_indices_{};           // indices into model_->joints()

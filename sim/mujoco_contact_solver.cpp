@@ -11,6 +11,7 @@
 #include <array>
 
 #include "sim/bullet_conversions.h"
+#include "sim/mujoco_joint_inertia.h"
 
 namespace nsr::sim {
 namespace {
@@ -68,6 +69,21 @@ void MujocoContactSolver::remember_start_velocities(btMultiBodyDynamicsWorld& wo
   }
 }
 
+void MujocoContactSolver::add_joint_inertia(MujocoJointInertia* inertia) {
+  joint_inertias_.push_back(inertia);
+}
+
+void MujocoContactSolver::remove_joint_inertia(const MujocoJointInertia* inertia) {
+  std::erase(joint_inertias_, inertia);
+}
+
+const MujocoJointInertia* MujocoContactSolver::active_joint_inertia(
+    const btMultiBody* multibody) const {
+  for (const MujocoJointInertia* inertia : joint_inertias_)
+    if (&inertia->multibody() == multibody && inertia->active()) return inertia;
+  return nullptr;
+}
+
 void MujocoContactSolver::clear_warm_start() {
   previous_contacts_.clear();
   previous_impulses_.clear();
@@ -87,6 +103,13 @@ btScalar MujocoContactSolver::solveGroupCacheFriendlySetup(
     btCollisionObject** bodies, int numBodies, btPersistentManifold** manifoldPtr, int numManifolds,
     btTypedConstraint** constraints, int numConstraints, const btContactSolverInfo& infoGlobal,
     btIDebugDraw* debugDrawer) {
+  // MuJoCo's armature: the free velocities through (M + A)^-1 before any row reads them.
+  for (MujocoJointInertia* inertia : joint_inertias_) {
+    const auto start = start_velocities_.find(&inertia->multibody());
+    if (start != start_velocities_.end() &&
+        static_cast<int>(start->second.size()) == 6 + inertia->multibody().getNumDofs())
+      inertia->begin_solve(start->second);
+  }
   bullet_manifolds_.clear();
   mujoco_manifolds_.clear();
   for (int i = 0; i < numManifolds; ++i) {
@@ -100,6 +123,9 @@ btScalar MujocoContactSolver::solveGroupCacheFriendlySetup(
       constraints, numConstraints, infoGlobal, debugDrawer);
 
   bullet_normal_row_count_ = m_multiBodyNormalContactConstraints.size();
+  correct_rows(m_multiBodyNonContactConstraints, 0);
+  correct_rows(m_multiBodyNormalContactConstraints, 0);
+  correct_rows(m_multiBodyFrictionContactConstraints, 0);
   contacts_.clear();
   for (btPersistentManifold* manifold : mujoco_manifolds_) {
     auto* object_a = const_cast<btCollisionObject*>(manifold->getBody0());
@@ -144,6 +170,9 @@ btScalar MujocoContactSolver::solveGroupCacheFriendlyFinish(btCollisionObject** 
   }
   previous_contacts_.swap(contacts_);
   m_multiBodyNormalContactConstraints.resize(first);
+  // MuJoCo's implicit joint damping on the substep's velocity change.
+  for (MujocoJointInertia* inertia : joint_inertias_)
+    if (inertia->active()) inertia->end_solve(start_velocities_.at(&inertia->multibody()));
   return btMultiBodyConstraintSolver::solveGroupCacheFriendlyFinish(bodies, numBodies, infoGlobal);
 }
 
@@ -286,6 +315,8 @@ MujocoContactSolver::SideTerms MujocoContactSolver::fill_side(btMultiBodySolverC
     multibody->fillConstraintJacobianMultiDof(side.link, p_WC, angular, linear, jacobian,
                                               m_data.scratch_r, m_data.scratch_v, m_data.scratch_m);
     multibody->calcAccelerationDeltasMultiDof(jacobian, delta, m_data.scratch_r, m_data.scratch_v);
+    if (const MujocoJointInertia* inertia = active_joint_inertia(multibody))
+      inertia->correct(delta);
     const btScalar* qdot = multibody->getVelocityVector();
     const auto start = start_velocities_.find(multibody);
     const bool have_start =
@@ -332,6 +363,57 @@ MujocoContactSolver::SideTerms MujocoContactSolver::fill_side(btMultiBodySolverC
     row.m_angularComponentB = angular_component;
   }
   return terms;
+}
+
+// ---------------------------------------------------------------------------------------------
+// MuJoCo's armature in Bullet's rows
+// ---------------------------------------------------------------------------------------------
+
+void MujocoContactSolver::correct_rows(btAlignedObjectArray<btMultiBodySolverConstraint>& rows,
+                                       int first) {
+  if (joint_inertias_.empty()) return;
+  for (int i = first; i < rows.size(); ++i) {
+    btMultiBodySolverConstraint& row = rows[i];
+    if (!(row.m_jacDiagABInv > 0)) continue;  // a disabled row
+    double inverse_mass_change = 0.0;
+    if (row.m_multiBodyA)
+      inverse_mass_change +=
+          correct_row_side(row, row.m_multiBodyA, row.m_jacAindex, row.m_deltaVelAindex);
+    if (row.m_multiBodyB)
+      inverse_mass_change +=
+          correct_row_side(row, row.m_multiBodyB, row.m_jacBindex, row.m_deltaVelBindex);
+    if (inverse_mass_change == 0.0) continue;
+    // jacDiagABInv = 1 / (A + R); rhs and cfm (= R jacDiagABInv) scale with it.
+    const double inverse = 1.0 / (1.0 / row.m_jacDiagABInv + inverse_mass_change);
+    const double scale = inverse / row.m_jacDiagABInv;
+    row.m_jacDiagABInv = inverse;
+    row.m_rhs *= scale;
+    row.m_rhsPenetration *= scale;
+    row.m_cfm *= scale;
+  }
+}
+
+double MujocoContactSolver::correct_row_side(btMultiBodySolverConstraint& row,
+                                             btMultiBody* multibody, int jacobian_index,
+                                             int velocity_index) {
+  const MujocoJointInertia* inertia = active_joint_inertia(multibody);
+  if (inertia == nullptr) return 0.0;
+  const int ndof = multibody->getNumDofs() + 6;
+  const btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
+  btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
+  scratch_delta_.assign(delta, delta + ndof);
+  inertia->correct(delta);
+  double change = 0.0;
+  for (int i = 0; i < ndof; ++i) {
+    change += jacobian[i] * (delta[i] - scratch_delta_[i]);
+    scratch_delta_[i] = delta[i] - scratch_delta_[i];  // now the delta's change
+  }
+  // A warm-start impulse was applied with the uncorrected delta: add the difference.
+  if (row.m_appliedImpulse != 0) {
+    multibody->applyDeltaVeeMultiDof2(scratch_delta_.data(), row.m_appliedImpulse);
+    applyDeltaVee(scratch_delta_.data(), row.m_appliedImpulse, velocity_index, ndof);
+  }
+  return change;
 }
 
 // ---------------------------------------------------------------------------------------------

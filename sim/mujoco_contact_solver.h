@@ -31,6 +31,10 @@ class btMultiBodyDynamicsWorld;
 class btManifoldPoint;
 
 namespace nsr::sim {
+class MujocoJointInertia;
+}
+
+namespace nsr::sim {
 
 // ---------------------------------------------------------------------------------------------
 // What the solver knows of the colliders
@@ -94,6 +98,14 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   void remember_start_velocities(btMultiBodyDynamicsWorld& world);
   // Forgets the previous substep's contact impulses (a reset: the next substep starts cold).
   void clear_warm_start();
+
+  // ------------------------------------------------------------------ joint-space inertia
+  // Gives a multibody MuJoCo's armature and implicit damping in every solve (not owned; remove
+  // it before destroying it).
+  void add_joint_inertia(MujocoJointInertia* inertia);
+  void remove_joint_inertia(const MujocoJointInertia* inertia);
+  // The multibody's joint inertia while a solve is under way, or nullptr.
+  const MujocoJointInertia* active_joint_inertia(const btMultiBody* multibody) const;
 
   // ------------------------------------------------------------------ the last substep
   // Number of MuJoCo contact points and of their pyramid-edge rows.
@@ -167,6 +179,12 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   // Fills one side's Jacobian into the row (A: +directions, B: -directions).
   SideTerms fill_side(btMultiBodySolverConstraint& row, const RowSide& side, bool is_a,
                       const btVector3& p_WC, const btVector3& linear_W, const btVector3& angular_W);
+  // Replaces the M^-1 J^T of rows [first, end) on multibodies with a joint inertia by
+  // (M + A)^-1 J^T, with their A_ii, rhs and cfm, and their warm-start impulse's velocity change.
+  void correct_rows(btAlignedObjectArray<btMultiBodySolverConstraint>& rows, int first);
+  // One side of such a row; returns the change of the side's J M^-1 J^T.
+  double correct_row_side(btMultiBodySolverConstraint& row, btMultiBody* multibody,
+                          int jacobian_index, int velocity_index);
   // The previous substep's record of the same contact point, or nullptr.
   const ContactRecord* previous_contact(const ContactRecord& contact) const;
   // Starts a row from an impulse: applies its velocity change to both sides.
@@ -177,6 +195,8 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
                           const btVector3& angular_component, double impulse);
 
   std::unordered_map<const btCollisionObject*, ContactBody> contact_bodies_;
+  std::vector<MujocoJointInertia*> joint_inertias_;
+  std::vector<btScalar> scratch_delta_;  // a row side's M^-1 J^T before its correction
   // Start-of-substep joint velocities per multibody (6 base + dofs).
   std::unordered_map<const btMultiBody*, std::vector<double>> start_velocities_;
   std::vector<btPersistentManifold*> bullet_manifolds_;  // scratch: the manifolds Bullet solves

@@ -262,6 +262,7 @@ void PhysicsWorld::set_mujoco_contact(const btCollisionObject* object, const Con
 }
 
 const MujocoContactSolver& PhysicsWorld::contact_solver() const { return parts_->solver; }
+MujocoContactSolver& PhysicsWorld::contact_solver() { return parts_->solver; }
 
 // ---------------------------------------------------------------------------------------------
 // Raw access

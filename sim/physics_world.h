@@ -119,6 +119,7 @@ class PhysicsWorld {
   void set_mujoco_contact(const btCollisionObject* object, const ContactBody& body);
   // The solver, with the last substep's MuJoCo contact counts.
   const MujocoContactSolver& contact_solver() const;
+  MujocoContactSolver& contact_solver();
 
   // ------------------------------------------------------------------ raw access for sim/
   btMultiBodyDynamicsWorld& bullet_world();

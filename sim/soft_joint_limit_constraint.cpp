@@ -5,6 +5,9 @@
 #include <stdexcept>
 
 #include "sim/island_id.h"
+#include "sim/mujoco_contact_solver.h"
+#include "sim/mujoco_joint_inertia.h"
+#include "sim/physics_world.h"
 #include "sim/robot_model.h"
 
 namespace nsr::sim {
@@ -74,6 +77,10 @@ void SoftJointLimitConstraint::createConstraintRows(btMultiBodyConstraintArray& 
       std::vector<btScalar> delta(m_jacSizeA);
       m_bodyA->calcAccelerationDeltasMultiDof(jacobian, delta.data(), data.scratch_r,
                                               data.scratch_v);
+      // With MuJoCo's armature (sim/mujoco_joint_inertia): (M + A)^-1.
+      if (const MujocoJointInertia* inertia =
+              robot_.world().contact_solver().active_joint_inertia(m_bodyA))
+        inertia->correct(delta.data());
       inverse_weights_[row] = delta[joint.velocity_index];
     }
     // The violated side: r = q - lower (pushing up) or upper - q (pushing down), active below 0.

@@ -3,22 +3,28 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 
 #include <cmath>
+#include <vector>
 
 #include "sim/bullet_conversions.h"
 #include "sim/island_id.h"
+#include "sim/mujoco_contact_solver.h"
+#include "sim/mujoco_joint_inertia.h"
+#include "sim/physics_world.h"
 #include "sim/robot_model.h"
 
 namespace nsr::sim {
 
 SoftWeldConstraint::SoftWeldConstraint(RobotModel& robot, int frame,
-                                       const SoftConstraintParameters& parameters)
+                                       const SoftConstraintParameters& parameters,
+                                       const SoftWeldOptions& options)
     // Body B = body A with an all-zero Jacobian: the weld's other end is the fixed world.
     : btMultiBodyConstraint(&robot.multibody(), &robot.multibody(),
                             robot.frames().at(frame).bullet_link, -1, 6, false,
                             MULTIBODY_CONSTRAINT_FIXED),
       robot_(robot),
       frame_(frame),
-      parameters_(parameters) {
+      parameters_(parameters),
+      options_(options) {
   m_maxAppliedImpulse = SIMD_INFINITY;
   X_WT_ = robot_.X_WF(frame_);
   finalizeMultiDof();
@@ -37,12 +43,30 @@ int SoftWeldConstraint::getIslandIdA() const { return multibody_island_id(*m_bod
 int SoftWeldConstraint::getIslandIdB() const { return getIslandIdA(); }
 
 void SoftWeldConstraint::before_substep(double dt_s) {
-  // Violation r: position of F minus target (rows 0-2), then the rotation vector taking the
-  // target orientation to F's (rows 3-5), both in world axes.
+  // Violation r: position of F minus target (rows 0-2), then the orientation rows (3-5).
   const Eigen::Isometry3d X_WF = robot_.X_WF(frame_);
   const Eigen::Vector3d position_error = X_WF.translation() - X_WT_.translation();
-  const Eigen::AngleAxisd rotation_error(X_WF.linear() * X_WT_.linear().transpose());
-  const Eigen::Vector3d orientation_error = rotation_error.angle() * rotation_error.axis();
+  Eigen::Vector3d orientation_error;
+  std::array<btVector3, 3> angular_axes{btVector3(1, 0, 0), btVector3(0, 1, 0), btVector3(0, 0, 1)};
+  if (!options_.mujoco_orientation_rows) {
+    // The rotation vector taking the target orientation to F's, in world axes.
+    const Eigen::AngleAxisd rotation_error(X_WF.linear() * X_WT_.linear().transpose());
+    orientation_error = rotation_error.angle() * rotation_error.axis();
+  } else {
+    // MuJoCo's (mj_instantiateEquality, mjEQ_WELD): r_mj = imag(conj(q_F) q_T), rows
+    // 0.5 imag(conj(q_F) (0, w_T - w_F) q_T). Here r = -r_mj so that the rows are +J_F:
+    // d r / dt = 0.5 L w_F with L w = imag(conj(q_F) (0, w) q_T) (the shorter way round).
+    const Eigen::Quaterniond q_F(X_WF.linear());
+    const Eigen::Quaterniond q_T(X_WT_.linear());
+    const double sign = (q_F.conjugate() * q_T).w() < 0 ? -1.0 : 1.0;
+    orientation_error = -sign * (q_F.conjugate() * q_T).vec();
+    Eigen::Matrix3d L;
+    for (int e = 0; e < 3; ++e)
+      L.col(e) =
+          sign * (q_F.conjugate() * Eigen::Quaterniond(0, e == 0, e == 1, e == 2) * q_T).vec();
+    for (int k = 0; k < 3; ++k)
+      angular_axes[k] = btVector3(0.5 * L(k, 0), 0.5 * L(k, 1), 0.5 * L(k, 2));
+  }
   // MuJoCo's impedance of an equality constraint depends on the norm of its whole violation.
   const double d = parameters_.impedance(
       std::sqrt(position_error.squaredNorm() + orientation_error.squaredNorm()));
@@ -55,8 +79,9 @@ void SoftWeldConstraint::before_substep(double dt_s) {
   const btVector3 zero(0, 0, 0);
   for (int row = 0; row < 6; ++row) {
     const int axis = row % 3;
-    const btVector3 direction(axis == 0, axis == 1, axis == 2);
     const bool angular = row >= 3;
+    const btVector3 direction =
+        angular ? angular_axes[axis] : btVector3(axis == 0, axis == 1, axis == 2);
     btScalar* jacobian = jacobianA(row);
     body.fillConstraintJacobianMultiDof(m_linkA, p_WF, angular ? direction : zero,
                                         angular ? zero : direction, jacobian, scratch_r_,
@@ -68,6 +93,37 @@ void SoftWeldConstraint::before_substep(double dt_s) {
     target_velocity_[row] = v + dt_s * a_ref;
   }
   impedance_ = d;
+}
+
+int SoftWeldConstraint::row_weight(int row) const {
+  // MuJoCo 2.2.2's mj_diagApprox compares efc_type with mjEQ_WELD to reset its weld row counter,
+  // so the counter restarts at every row and all six rows take the translational invweight0
+  // (measured: efc_R 0.00241 on every weld row of the Fetch scene).
+  if (options_.mujoco_orientation_rows) return 0;
+  return row / 3;
+}
+
+void SoftWeldConstraint::take_inverse_weights(btMultiBodyJacobianData& data) {
+  // MuJoCo's body_invweight0: the mean of J M^-1 J^T over the translation and over the
+  // (full-rate, world-axis) rotation Jacobians of F, with M + A where MuJoCo's armature is exact.
+  btMultiBody& body = *m_bodyA;
+  const MujocoJointInertia* inertia = robot_.world().contact_solver().active_joint_inertia(&body);
+  const btVector3 p_WF = to_bullet(Eigen::Vector3d(robot_.X_WF(frame_).translation()));
+  const btVector3 zero(0, 0, 0);
+  std::vector<btScalar> jacobian(m_jacSizeA), delta(m_jacSizeA);
+  inverse_weight_ = {0.0, 0.0};
+  for (int row = 0; row < 6; ++row) {
+    const bool angular = row >= 3;
+    const btVector3 axis(row % 3 == 0, row % 3 == 1, row % 3 == 2);
+    body.fillConstraintJacobianMultiDof(m_linkA, p_WF, angular ? axis : zero, angular ? zero : axis,
+                                        jacobian.data(), scratch_r_, scratch_v_, scratch_m_);
+    body.calcAccelerationDeltasMultiDof(jacobian.data(), delta.data(), data.scratch_r,
+                                        data.scratch_v);
+    if (inertia != nullptr) inertia->correct(delta.data());
+    double inverse_mass = 0.0;
+    for (int i = 0; i < m_jacSizeA; ++i) inverse_mass += jacobian[i] * delta[i];
+    inverse_weight_[row / 3] += inverse_mass / 3.0;
+  }
 }
 
 void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
@@ -86,13 +142,15 @@ void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
     solver_row.m_orgDofIndex = row;
   }
   // The inverse weights, once, from the first substep's rows (MuJoCo's invweight0).
-  if (inverse_weight_[0] <= 0)
-    for (int row = 0; row < 6; ++row)
-      inverse_weight_[row / 3] += row_inverse_mass(rows[first + row]) / 3.0;
+  if (inverse_weight_[0] <= 0) {
+    take_inverse_weights(data);
+    if (options_.translation_inverse_weight > 0)
+      inverse_weight_[0] = options_.translation_inverse_weight;
+  }
   const double regulariser_per_weight = (1.0 - impedance_) / impedance_;
   for (int row = 0; row < 6; ++row)
     pose_soft_row(rows[first + row], target_velocity_[row], solver_row_velocity_[row],
-                  regulariser_per_weight * inverse_weight_[row / 3]);
+                  regulariser_per_weight * inverse_weight_[row_weight(row)]);
 }
 
 }  // namespace nsr::sim

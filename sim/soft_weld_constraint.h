@@ -14,6 +14,18 @@ namespace nsr::sim {
 
 class RobotModel;
 
+// How the weld's rows are made.
+struct SoftWeldOptions {
+  // false: rows 3-5 hold the rotation vector taking the target's orientation to F's, in world
+  // axes, with the rotational invweight0. true: MuJoCo 2.2.2's: r = imag(conj(q_F) q_T) in F's
+  // axes with its half-rate Jacobian, and (as 2.2.2's mj_diagApprox does) the translational
+  // invweight0 for all six rows.
+  bool mujoco_orientation_rows = false;
+  // > 0: the translational invweight0 instead of the one computed at the first substep (MuJoCo's
+  // body_invweight0 includes the mobility of dofs this model does not have, such as the base's).
+  double translation_inverse_weight = 0.0;
+};
+
 // Weld of frame F of a robot to the target pose X_WT; the target can move every step.
 //
 // As in MuJoCo, each row's regulariser is R = (1 - d) / d * w, with w the body's mean inverse
@@ -24,7 +36,8 @@ class RobotModel;
 class SoftWeldConstraint : public btMultiBodyConstraint, public PhysicsWorld::SubstepListener {
  public:
   // `robot` and its world must outlive the constraint, which registers itself with the world.
-  SoftWeldConstraint(RobotModel& robot, int frame, const SoftConstraintParameters& parameters);
+  SoftWeldConstraint(RobotModel& robot, int frame, const SoftConstraintParameters& parameters,
+                     const SoftWeldOptions& options = {});
   ~SoftWeldConstraint() override;
 
   // Where the weld pulls frame F to.
@@ -48,6 +61,13 @@ class SoftWeldConstraint : public btMultiBodyConstraint, public PhysicsWorld::Su
   RobotModel& robot_;
   int frame_;
   SoftConstraintParameters parameters_;
+  // MuJoCo's invweight0 of F (translation, rotation), from the first substep's configuration.
+  void take_inverse_weights(btMultiBodyJacobianData& data);
+
+  // Which inverse weight row `row` takes (0 translation, 1 rotation).
+  int row_weight(int row) const;
+
+  SoftWeldOptions options_;
   Eigen::Isometry3d X_WT_ = Eigen::Isometry3d::Identity();
   std::array<double, 6> target_velocity_{};      // per row: J v + dt a_ref
   std::array<double, 6> solver_row_velocity_{};  // per row: J v seen by the solver

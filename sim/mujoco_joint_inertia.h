@@ -1,0 +1,79 @@
+#pragma once
+
+// MuJoCo's armature and implicit joint damping for a Bullet multibody.
+//
+// MuJoCo adds a joint's armature to the diagonal of the joint-space inertia only: M + A, with A
+// diagonal. Bullet's articulated-body algorithm has no such term (an inertia added to the child
+// body about the joint axis would also load every parent joint with a parallel axis, and couple
+// them). MuJoCo's Euler integrator also takes the joint damping D implicitly: the solver finds the
+// constraint forces with M + A, and the velocity is then advanced with (M + A + h D)^-1.
+//
+// This class gives Bullet's solve both, exactly, through low-rank corrections of Bullet's M^-1
+// (Woodbury's identity over the k joints that carry an armature, E the k columns of the identity):
+//   (M + E A E^T)^-1 x = P x,  P = I - G K E^T,  G = M^-1 E,  K = (A^-1 + E^T G)^-1;
+// each substep G costs k of Bullet's M^-1 products. The solver (sim/mujoco_contact_solver)
+//   - at the start of its setup, replaces the free velocity change h M^-1 f by P of it;
+//   - replaces each row's M^-1 J^T by P of it (and the row's A_ii and terms with it);
+//   - at its finish, replaces the substep's velocity change dv by (M + A + h D)^-1 (M + A) dv
+//     = dv - H (I + B S)^-1 B E^T dv,  H = P G,  S = E^T H,  B = h D.
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+
+#include <Eigen/Dense>
+#include <vector>
+
+namespace nsr::sim {
+
+class MujocoJointInertia {
+ public:
+  // One joint with an armature: its index into the multibody's velocity vector (6 + dof offset),
+  // its armature (kg m^2 or kg) and its damping (N m s/rad or N s/m; also applied explicitly).
+  struct Joint {
+    int velocity_index = -1;
+    double armature = 0.0;
+    double damping = 0.0;
+  };
+
+  // The joints of `multibody` (not owned) that carry an armature (> 0 each), stepped with dt.
+  MujocoJointInertia(btMultiBody& multibody, std::vector<Joint> joints, double timestep_s);
+
+  // The multibody it corrects.
+  const btMultiBody& multibody() const { return multibody_; }
+
+  // ------------------------------------------------------------------ one substep's solve
+  // At the start of the solver's setup (Bullet's free velocities computed, no rows yet): the
+  // corrections at the current configuration, and the free velocity change v - v_start replaced
+  // by its (M + A)^-1 version. v_start: the velocities at the start of the substep (6 + dofs).
+  void begin_solve(const std::vector<double>& v_start);
+  // Whether begin_solve ran for this substep and end_solve has not (the corrections are valid).
+  bool active() const { return active_; }
+  // Replaces an M^-1 J^T column (6 + dofs) by (M + A)^-1 J^T, in place.
+  void correct(btScalar* delta) const;
+  // J (M + A)^-1 J^T of one side of a row: the row's Jacobian and its M^-1 J^T (both 6 + dofs).
+  double corrected_inverse_mass(const btScalar* jacobian, const btScalar* delta) const;
+  // At the solver's finish (before Bullet adds the solver's velocity change): the substep's
+  // velocity change through MuJoCo's implicit damping.
+  void end_solve(const std::vector<double>& v_start);
+
+ private:
+  btMultiBody& multibody_;
+  std::vector<Joint> joints_;
+  double timestep_s_;
+  int size_;  // 6 + dofs
+  bool active_ = false;
+
+  Eigen::MatrixXd G_;                        // M^-1 E (size x k)
+  Eigen::MatrixXd GK_;                       // G K (size x k)
+  Eigen::MatrixXd H_;                        // (M + A)^-1 E (size x k)
+  Eigen::MatrixXd damping_gain_;             // (I + B S)^-1 B (k x k)
+  Eigen::MatrixXd scratch_kk_;               // k x k
+  Eigen::VectorXd scratch_k_;                // k
+  mutable Eigen::VectorXd correct_scratch_;  // k, for correct()
+  Eigen::VectorXd scratch_n_;                // size
+  std::vector<btScalar> unit_force_;         // scratch for Bullet's M^-1 products
+  std::vector<btScalar> mobility_;           // scratch
+  btAlignedObjectArray<btScalar> scratch_r_;
+  btAlignedObjectArray<btVector3> scratch_v_;
+};
+
+}  // namespace nsr::sim

@@ -1,0 +1,134 @@
+// MuJoCo's exact armature and implicit damping (sim/mujoco_joint_inertia): the low-rank
+// corrections against the dense algebra, and the experiment's setup against MuJoCo's.
+
+#include "sim/mujoco_joint_inertia.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "sim/fetch_env.h"
+
+namespace nsr::sim {
+namespace {
+
+// Bullet's M^-1 (6 + dofs square; the fixed base's rows and columns are zero).
+Eigen::MatrixXd bullet_inverse_mass(btMultiBody& body) {
+  const int size = 6 + body.getNumDofs();
+  Eigen::MatrixXd result(size, size);
+  std::vector<btScalar> force(size, 0.0), response(size);
+  btAlignedObjectArray<btScalar> scratch_r;
+  btAlignedObjectArray<btVector3> scratch_v;
+  for (int j = 0; j < size; ++j) {
+    force[j] = 1.0;
+    body.calcAccelerationDeltasMultiDof(force.data(), response.data(), scratch_r, scratch_v);
+    force[j] = 0.0;
+    for (int i = 0; i < size; ++i) result(i, j) = response[i];
+  }
+  return result;
+}
+
+TEST(MujocoJointInertia, CorrectionIsTheInverseOfMassPlusDiagonalArmature) {
+  std::unique_ptr<FetchEnv> env = make_fetch_env("FetchPickAndPlace");
+  env->step(Eigen::Vector4d(0.3, -0.2, 0.1, 0.5));  // a configuration that is not the start
+  RobotModel& model = env->robot().model();
+  btMultiBody& body = model.multibody();
+  const int size = 6 + body.getNumDofs();
+
+  std::vector<MujocoJointInertia::Joint> joints;
+  const std::vector<double> armature = {1.0, 1.0, 1.0, 1.0, 2.7538, 1.0, 1.0};
+  for (int i = 0; i < 7; ++i)
+    joints.push_back({model.joints()[model.joint_index(kFetchArmJointNames[i])].velocity_index,
+                      armature[i], 50.0});
+  MujocoJointInertia inertia(body, joints, 0.002);
+  const btScalar* v = body.getVelocityVector();
+  const std::vector<double> v_now(v, v + size);
+  inertia.begin_solve(v_now);  // v - v_start = 0: the velocities stay as they are
+  for (int i = 0; i < size; ++i) EXPECT_EQ(body.getVelocityVector()[i], v_now[i]);
+
+  // Dense: M over the moving dofs, plus the armature on the diagonal.
+  const Eigen::MatrixXd inverse_mass = bullet_inverse_mass(body);
+  const int dofs = body.getNumDofs();
+  Eigen::MatrixXd M = inverse_mass.bottomRightCorner(dofs, dofs).inverse();
+  for (const MujocoJointInertia::Joint& joint : joints)
+    M(joint.velocity_index - 6, joint.velocity_index - 6) += joint.armature;
+  const Eigen::MatrixXd expected = M.inverse();
+
+  // Every column of M^-1 (a row's M^-1 J^T for J a unit row) corrected to (M + A)^-1.
+  for (int j = 6; j < size; ++j) {
+    std::vector<btScalar> delta(size);
+    for (int i = 0; i < size; ++i) delta[i] = inverse_mass(i, j);
+    inertia.correct(delta.data());
+    for (int i = 6; i < size; ++i)
+      EXPECT_NEAR(delta[i], expected(i - 6, j - 6), 1e-9 * expected.cwiseAbs().maxCoeff())
+          << "entry " << i << ", " << j;
+  }
+  // J (M + A)^-1 J^T of a row along two joints at once.
+  std::vector<btScalar> jacobian(size, 0.0), delta(size);
+  jacobian[joints[1].velocity_index] = 1.0;
+  jacobian[joints[3].velocity_index] = -0.5;
+  for (int i = 0; i < size; ++i) {
+    delta[i] = 0.0;
+    for (int k = 0; k < size; ++k) delta[i] += inverse_mass(i, k) * jacobian[k];
+  }
+  const int a = joints[1].velocity_index - 6, b = joints[3].velocity_index - 6;
+  const double want =
+      expected(a, a) - 0.5 * (expected(a, b) + expected(b, a)) + 0.25 * expected(b, b);
+  EXPECT_NEAR(inertia.corrected_inverse_mass(jacobian.data(), delta.data()), want, 1e-9 * want);
+}
+
+TEST(MujocoJointInertia, RejectsBadJoints) {
+  std::unique_ptr<FetchEnv> env = make_fetch_env("FetchReach");
+  btMultiBody& body = env->robot().model().multibody();
+  EXPECT_THROW(MujocoJointInertia(body, {{3, 1.0, 0.0}}, 0.002), std::invalid_argument);
+  EXPECT_THROW(MujocoJointInertia(body, {{7, 0.0, 0.0}}, 0.002), std::invalid_argument);
+  EXPECT_THROW(MujocoJointInertia(body, {{7, 1.0, -1.0}}, 0.002), std::invalid_argument);
+}
+
+TEST(MujocoJointInertia, ExactJointsBringTheContactSetupsCloserToMujocos) {
+  // initial_gripper_xpos of MuJoCo 2.2.2 (reference-numbers.md 3.1). With the armature as link
+  // inertia and the rotation-vector weld the Push and Slide setups end 5.0 and 6.1 mm from it;
+  // with MuJoCo's exact joints and weld rows 1.5 and 2.6 mm.
+  const std::vector<std::pair<std::string, Eigen::Vector3d>> cases = {
+      {"FetchPush", {1.348206, 0.748949, 0.413618}},
+      {"FetchSlide", {0.996120, 0.748906, 0.412666}},
+      {"FetchReach", {1.341855, 0.749101, 0.534707}}};
+  for (const auto& [task, reference] : cases) {
+    FetchTaskConfig config = FetchTaskConfig::from_id(task);
+    config.exact_mujoco_joints = true;
+    FetchEnv env(config);
+    const double error = (env.initial_gripper_position() - reference).norm();
+    EXPECT_LT(error, task == "FetchReach" ? 0.0003 : 0.003) << task;
+    const double default_error =
+        (make_fetch_env(task)->initial_gripper_position() - reference).norm();
+    if (task != "FetchReach") {
+      EXPECT_LT(error, 0.5 * default_error) << task;
+    }
+  }
+}
+
+TEST(MujocoJointInertia, ExactJointsSaturateAtMujocosReachUnderFullPlusX) {
+  // fetch_mj trace reach of 30 actions (1, 0, 0, 0) from the env's start (MuJoCo 2.2.2): the arm
+  // straightens (elbow_flex 0) and the grip stops at x 1.547276 after 20 steps, 1.548183 after
+  // 30, gripper_link's quaternion (0.7427, 0, 0.6696, 0). The approximation reaches 1.55-1.57:
+  // its orientation rows lack MuJoCo 2.2.2's translational regulariser.
+  FetchTaskConfig config = FetchTaskConfig::from_id("FetchReach");
+  config.exact_mujoco_joints = true;
+  FetchEnv env(config);
+  for (int step = 1; step <= 30; ++step) {
+    env.step(Eigen::Vector4d(1, 0, 0, 0));
+    if (step == 20) {
+      EXPECT_NEAR(env.robot().p_WGrip().x(), 1.547276, 0.0005);
+    }
+  }
+  EXPECT_NEAR(env.robot().p_WGrip().x(), 1.548183, 0.0005);
+  const Eigen::Quaterniond q(env.robot().X_WGripper().linear());
+  EXPECT_NEAR(std::abs(q.w()), 0.7427, 0.002);
+  EXPECT_NEAR(std::abs(q.y()), 0.6696, 0.002);
+}
+
+}  // namespace
+}  // namespace nsr::sim
