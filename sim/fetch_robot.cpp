@@ -24,7 +24,6 @@ namespace {
 // MuJoCo's joint armature on the arm (kg m^2), emulated as rotor inertia.
 constexpr double kArmArmature = 1.0;
 constexpr double kForearmRollArmature = 2.7538;
-constexpr double kFingerArmature = 100.0;  // MJCF robot0:fetchGripper joints (exact joints only)
 // MuJoCo 2.2.2's body_invweight0 (translation) of robot0:gripper_link in the benchmark's scene,
 // measured with ../shared/tools/mujoco_fetch (m->body_invweight0): at the body's centre of mass,
 // with the base's slide joints, which this model does not have (here 0.0426 at the centre of
@@ -131,14 +130,6 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
       drive.stiffness = kForearmRollStiffness;
     arm.push_back(drive);
   }
-  // Exact joints: the fingers' damping is explicit here too, and implicit below (MuJoCo's Euler).
-  if (options_.exact_mujoco_joints && !options_.block_gripper)
-    for (int joint : finger_joint_indices_) {
-      JointDrive drive;
-      drive.joint = joint;
-      drive.damping = model_->joints()[joint].damping;
-      arm.push_back(drive);
-    }
   arm_damping_ = std::make_unique<JointDampingForces>(*model_, arm);
   if (options_.exact_mujoco_joints) {
     // MuJoCo's armature on the diagonal of M and its implicit damping (sim/mujoco_joint_inertia).
@@ -149,10 +140,9 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
                         info.name == "forearm_roll_joint" ? kForearmRollArmature : kArmArmature,
                         info.damping});
     }
-    if (!options_.block_gripper)
-      for (int joint : finger_joint_indices_)
-        joints.push_back({model_->joints()[joint].velocity_index, kFingerArmature,
-                          model_->joints()[joint].damping});
+    // The fingers keep their approximation (no armature; the servo row takes their damping): with
+    // MuJoCo's armature of 100 here their squeeze on a grasped cube fell from MuJoCo's 166 N to
+    // about 4 N per finger, a fault not found yet (docs/physics.md).
     joint_inertia_ = std::make_unique<MujocoJointInertia>(model_->multibody(), std::move(joints),
                                                           world_.settings().timestep_s);
     world_.contact_solver().add_joint_inertia(joint_inertia_.get());
@@ -165,8 +155,7 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
       JointDrive drive;
       drive.joint = joint;
       drive.stiffness = kFingerStiffness_N_m;
-      // (With exact joints the damping is the joint's own, above, not the servo's.)
-      drive.damping = options_.exact_mujoco_joints ? 0.0 : model_->joints()[joint].damping;
+      drive.damping = model_->joints()[joint].damping;
       drive.lower_limit = model_->joints()[joint].lower;
       drive.upper_limit = model_->joints()[joint].upper;
       fingers.push_back(drive);

@@ -42,11 +42,11 @@ struct FetchRobotOptions {
   // testing their ~15 close pairs costs 40 % of a step, so by default they are not tested.
   bool arm_self_collision = false;
 
-  // MuJoCo's joint dynamics and weld exactly (docs/physics.md): the armature on the diagonal of
-  // the joint-space inertia and the joint damping implicit (sim/mujoco_joint_inertia) for the arm
-  // and the fingers (MJCF armature 100, damping 1000), the weld's rows as MuJoCo 2.2.2's
-  // (SoftWeldOptions) and the mocap's orientation as mocap_set_action leaves it. false: the
-  // earlier approximation (the armature as link inertia, the rotation-vector weld to q_down).
+  // MuJoCo's arm dynamics and weld exactly (docs/physics.md): the arm's armature on the diagonal
+  // of the joint-space inertia and its joint damping implicit (sim/mujoco_joint_inertia), the
+  // weld's rows as MuJoCo 2.2.2's (SoftWeldOptions) and the mocap's orientation as
+  // mocap_set_action leaves it. false (the default for now): the approximation (the armature as
+  // link inertia, the rotation-vector weld to q_down).
   bool exact_mujoco_joints = false;
 
   // Path of the project's robots/fetch.urdf (from the build's data folder).
