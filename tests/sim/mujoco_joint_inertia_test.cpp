@@ -130,5 +130,46 @@ TEST(MujocoJointInertia, ExactJointsSaturateAtMujocosReachUnderFullPlusX) {
   EXPECT_NEAR(std::abs(q.y()), 0.6696, 0.002);
 }
 
+TEST(MujocoJointInertia, EndSolveIsMujocosImplicitDamping) {
+  // The substep's velocity change through (M + A + h D)^-1 (M + A), for the arm and the fingers
+  // with their MJCF armature and damping, against the dense algebra.
+  std::unique_ptr<FetchEnv> env = make_fetch_env("FetchPickAndPlace");
+  env->step(Eigen::Vector4d(0.3, -0.2, 0.1, 0.5));
+  RobotModel& model = env->robot().model();
+  btMultiBody& body = model.multibody();
+  const int size = 6 + body.getNumDofs();
+  std::vector<MujocoJointInertia::Joint> joints;
+  for (int i = 0; i < 7; ++i)
+    joints.push_back(
+        {model.joints()[model.joint_index(kFetchArmJointNames[i])].velocity_index, 1.0, 50.0});
+  for (const char* finger : {"r_gripper_finger_joint", "l_gripper_finger_joint"})
+    joints.push_back({model.joints()[model.joint_index(finger)].velocity_index, 100.0, 1000.0});
+  const double h = 0.002;
+  MujocoJointInertia inertia(body, joints, h);
+  const btScalar* v = body.getVelocityVector();
+  std::vector<double> v_start(v, v + size);
+  inertia.begin_solve(v_start);
+  // A velocity change dv (as the solver's would be): pretend the start was v - dv.
+  Eigen::VectorXd dv = Eigen::VectorXd::Zero(size);
+  for (int i = 6; i < size; ++i) dv[i] = 0.01 * (i % 5) - 0.02;
+  for (int i = 0; i < size; ++i) v_start[i] = v[i] - dv[i];
+  std::vector<double> before(v, v + size);
+  inertia.end_solve(v_start);
+  // Dense: (M + A + h D)^-1 (M + A) dv over the moving dofs.
+  const Eigen::MatrixXd inverse_mass = bullet_inverse_mass(body);
+  const int dofs = body.getNumDofs();
+  Eigen::MatrixXd MA = inverse_mass.bottomRightCorner(dofs, dofs).inverse();
+  Eigen::MatrixXd MAD = MA;
+  for (const MujocoJointInertia::Joint& joint : joints) {
+    MA(joint.velocity_index - 6, joint.velocity_index - 6) += joint.armature;
+    MAD(joint.velocity_index - 6, joint.velocity_index - 6) += joint.armature + h * joint.damping;
+  }
+  const Eigen::VectorXd want = MAD.ldlt().solve(MA * dv.tail(dofs));
+  for (int i = 6; i < size; ++i) {
+    const double got = dv[i] + (body.getVelocityVector()[i] - before[i]);
+    EXPECT_NEAR(got, want[i - 6], 1e-9) << "dof " << i;
+  }
+}
+
 }  // namespace
 }  // namespace nsr::sim
