@@ -253,12 +253,15 @@ CLI::App* add_rollout_command(CLI::App& app, RolloutArguments& args) {
   rollout->add_option("--out", args.out, "Write every state of every episode to this CSV")
       ->type_name("FILE.csv");
   rollout->add_flag("--verbose", args.verbose, "One summary line per episode on stderr");
+  rollout->add_flag("--exact-mujoco-joints", args.exact_mujoco_joints,
+                    "MuJoCo's exact arm dynamics and weld (an experiment, docs/physics.md)");
   return rollout;
 }
 
 int run_rollout_command(const RolloutArguments& args, std::ostream& out, std::ostream& err) {
   // Check every value and read the action file before building anything.
-  const sim::FetchTaskConfig config = task_config(args.env);
+  sim::FetchTaskConfig config = task_config(args.env);
+  config.exact_mujoco_joints = args.exact_mujoco_joints;
   const int seed = parse_integer("--seed", args.seed, 0, INT_MAX);
   const int episodes = parse_integer("--episodes", args.episodes, 1, kMaxRolloutEpisodes);
   const PolicyKind kind = policy_kind(args);
@@ -270,7 +273,7 @@ int run_rollout_command(const RolloutArguments& args, std::ostream& out, std::os
     csv->stream() << kRolloutCsvHeader << '\n';
   }
 
-  const std::unique_ptr<sim::FetchEnv> env = sim::make_fetch_env(config.id);
+  const auto env = std::make_unique<sim::FetchEnv>(config);
   int successes = 0;
   for (int episode = 0; episode < episodes; ++episode) {
     const std::uint64_t episode_seed = static_cast<std::uint64_t>(seed) + episode;

@@ -333,5 +333,29 @@ TEST_F(RolloutTest, SameCommandGivesIdenticalCsv) {
   }
 }
 
+// --exact-mujoco-joints: under 30 full +x actions the grip stops where MuJoCo 2.2.2's does
+// (fetch_mj trace reach: x 1.548183), about 2 cm short of the default model's.
+TEST_F(RolloutTest, ExactMujocoJointsStopAtMujocosReach) {
+  const std::string actions = path("plus_x.actions");
+  {
+    std::ofstream file(actions);
+    for (int i = 0; i < 30; ++i) file << "1 0 0 0\n";
+  }
+  double x[2] = {0, 0};
+  for (int exact = 0; exact < 2; ++exact) {
+    const std::string csv = path("reach.csv");
+    std::vector<std::string> argv = {"rollout", "--env", "FetchReach", "--actions",
+                                     actions,   "--out", csv};
+    if (exact) argv.push_back("--exact-mujoco-joints");
+    const RunResult result = run(argv);
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    const auto rows = read_csv(csv);
+    ASSERT_EQ(rows.size(), 32u);
+    x[exact] = std::stod(rows.back()[kGripX]);
+  }
+  EXPECT_NEAR(x[1], 1.548183, 0.0005);
+  EXPECT_GT(x[0] - x[1], 0.01);
+}
+
 }  // namespace
 }  // namespace nsr::cli
