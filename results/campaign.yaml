@@ -60,7 +60,7 @@ jobs:
     profile: paper
     seeds: 0-2
 
-  # 4. The quick profile (2 workers x 2 rollouts, 10 epochs): do its curves show learning?
+  # 4. The quick profile (2 workers x 2 rollouts, 40 epochs): do its curves show the methods apart?
   - figure: fig3_quick
     configs: experiments/paper/fig3
     profile: quick
