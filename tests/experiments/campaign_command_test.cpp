@@ -28,6 +28,7 @@
 #include "experiments/campaign_lock.h"
 #include "experiments/progress_log.h"
 #include "experiments/run_folder.h"
+#include "tests/experiments/child_process.h"
 #include "tests/experiments/run_in_process.h"
 #include "tests/experiments/scratch_folder.h"
 
@@ -35,40 +36,15 @@ namespace nsr::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using ::nsr::test_support::files_below;
+using ::nsr::test_support::read_text;
+using ::nsr::test_support::wait_for;
 using test_support::run;
 using test_support::RunResult;
 
 // ---------------------------------------------------------------------------------------------
 // Helpers
 // ---------------------------------------------------------------------------------------------
-
-// The whole text of a file ("" when it is missing).
-std::string read_text(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-// Every file below `root`, relative to it.
-std::set<std::string> files_below(const fs::path& root) {
-  std::set<std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(root))
-    if (entry.is_regular_file()) files.insert(entry.path().lexically_relative(root).string());
-  return files;
-}
-
-// Polls `condition` every 20 ms until it holds or `timeout_s` passes; returns whether it held.
-bool wait_for(const std::function<bool()>& condition, double timeout_s) {
-  const Clock::time_point deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                        std::chrono::duration<double>(timeout_s));
-  while (Clock::now() < deadline) {
-    if (condition()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return condition();
-}
 
 // The line of `text` that starts with `start` ("" when none).
 std::string line_starting(const std::string& text, const std::string& start) {
@@ -133,24 +109,8 @@ class CampaignCommandTest : public ::testing::Test {
   // Starts `nsr campaign run` as a child process (its own process group, as `setsid`), its
   // output going to `output`; returns its pid.
   pid_t start_campaign_process(const fs::path& output) const {
-    std::vector<std::string> words{NSR_PROGRAM,    "campaign",   "run",
-                                   jobs_.string(), "--runs-dir", runs_.string()};
-    std::vector<char*> argv;
-    for (std::string& word : words) argv.push_back(word.data());
-    argv.push_back(nullptr);
-    const pid_t pid = fork();
-    if (pid == 0) {
-      setpgid(0, 0);
-      const int out = open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (out >= 0) {
-        dup2(out, STDOUT_FILENO);
-        dup2(out, STDERR_FILENO);
-      }
-      execv(NSR_PROGRAM, argv.data());
-      _exit(127);
-    }
-    if (pid > 0) setpgid(pid, pid);
-    return pid;
+    return ::nsr::test_support::start_process(
+        NSR_PROGRAM, {"campaign", "run", jobs_.string(), "--runs-dir", runs_.string()}, output);
   }
 
   // <runs>/<figure>/tiny/seed<seed>.

@@ -18,6 +18,7 @@
 
 #include "experiments/campaign_collect.h"
 #include "experiments/campaign_lock.h"
+#include "tests/experiments/child_process.h"
 #include "tests/experiments/scratch_folder.h"
 #include "tests/experiments/written_run_folder.h"
 
@@ -25,22 +26,8 @@ namespace nsr::experiments {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The whole text of a file ("" when it is missing).
-std::string read_text(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-// Every file below `root`, as paths relative to it, sorted.
-std::set<std::string> files_below(const fs::path& root) {
-  std::set<std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(root))
-    if (entry.is_regular_file()) files.insert(entry.path().lexically_relative(root).string());
-  return files;
-}
+using ::nsr::test_support::files_below;
+using ::nsr::test_support::read_text;
 
 // A scratch folder with a tiny config and a job list written by each test.
 class CampaignTest : public ::testing::Test {

@@ -26,6 +26,7 @@
 
 #include "experiments/progress_log.h"
 #include "experiments/run_folder.h"
+#include "tests/experiments/child_process.h"
 #include "tests/experiments/run_in_process.h"
 
 namespace nsr::experiments {
@@ -34,7 +35,8 @@ namespace {
 namespace fs = std::filesystem;
 using cli::test_support::run;
 using cli::test_support::RunResult;
-using Clock = std::chrono::steady_clock;
+using ::nsr::test_support::read_text;
+using ::nsr::test_support::wait_for;
 
 // ---------------------------------------------------------------------------------------------
 // Helpers
@@ -42,14 +44,6 @@ using Clock = std::chrono::steady_clock;
 
 // Cycles of a run of the tiny config: epochs x cycles_per_epoch.
 constexpr int kCycles = 4 * 2;
-
-// The whole text of a file ("" when it is missing).
-std::string read_text(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
 
 // How often `needle` occurs in `text`.
 int count_of(const std::string& text, const std::string& needle) {
@@ -70,17 +64,6 @@ int complete_rows(const fs::path& progress) {
   const std::string text = read_text(progress);
   const int lines = int(std::count(text.begin(), text.end(), '\n'));
   return std::max(0, lines - 1);
-}
-
-// Polls `condition` every 10 ms until it holds or `timeout_s` passes; returns whether it held.
-bool wait_for(const std::function<bool()>& condition, double timeout_s) {
-  const Clock::time_point deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                        std::chrono::duration<double>(timeout_s));
-  while (Clock::now() < deadline) {
-    if (condition()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return condition();
 }
 
 // Checks that the run at `folder` is finished and that its progress.csv has exactly the rows
@@ -150,24 +133,9 @@ class SweepTest : public ::testing::Test {
   // Starts `nsr sweep CONFIG args...` as a child process in its own process group, its output
   // going to `output`. Returns its pid (also its process group).
   pid_t start_sweep_process(const std::vector<std::string>& args, const fs::path& output) const {
-    std::vector<std::string> words{NSR_PROGRAM, "sweep", config_};
+    std::vector<std::string> words{"sweep", config_};
     words.insert(words.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& word : words) argv.push_back(word.data());
-    argv.push_back(nullptr);
-    const pid_t pid = fork();
-    if (pid == 0) {
-      setpgid(0, 0);
-      const int out = open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (out >= 0) {
-        dup2(out, STDOUT_FILENO);
-        dup2(out, STDERR_FILENO);
-      }
-      execv(NSR_PROGRAM, argv.data());
-      _exit(127);
-    }
-    if (pid > 0) setpgid(pid, pid);
-    return pid;
+    return ::nsr::test_support::start_process(NSR_PROGRAM, words, output);
   }
 
   // <runs_dir>/<name>/seed<seed>.
