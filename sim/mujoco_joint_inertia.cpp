@@ -25,6 +25,11 @@ MujocoJointInertia::MujocoJointInertia(btMultiBody& multibody, std::vector<Joint
   H_.resize(size_, k);
   damping_gain_.resize(k, k);
   scratch_kk_.resize(k, k);
+  EtG_.resize(k, k);
+  K_.resize(k, k);
+  lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(k);
+  damping_.resize(k);
+  for (int j = 0; j < k; ++j) damping_[j] = timestep_s_ * joints_[j].damping;
   scratch_k_.resize(k);
   correct_scratch_.resize(k);
   scratch_n_.resize(size_);
@@ -48,21 +53,21 @@ void MujocoJointInertia::begin_solve(const std::vector<double>& v_start) {
   }
   // K = (A^-1 + E^T G)^-1, then G K and H = (M + A)^-1 E = G - G K E^T G.
   for (int i = 0; i < k; ++i)
-    for (int j = 0; j < k; ++j) scratch_kk_(i, j) = G_(joints_[i].velocity_index, j);
-  Eigen::MatrixXd EtG = scratch_kk_;
+    for (int j = 0; j < k; ++j) EtG_(i, j) = G_(joints_[i].velocity_index, j);
+  scratch_kk_ = EtG_;
   for (int i = 0; i < k; ++i) scratch_kk_(i, i) += 1.0 / joints_[i].armature;
-  GK_.noalias() = G_ * scratch_kk_.inverse();
+  lu_.compute(scratch_kk_);
+  K_ = lu_.inverse();
+  GK_.noalias() = G_ * K_;
   H_ = G_;
-  H_.noalias() -= GK_ * EtG;
-  // The implicit damping's gain (I + B S)^-1 B, S = E^T H, B = h D.
-  Eigen::MatrixXd BS(k, k);
+  H_.noalias() -= GK_ * EtG_;
+  // The implicit damping's gain (I + B S)^-1 B, S = E^T H, B = h D (diagonal).
   for (int i = 0; i < k; ++i)
     for (int j = 0; j < k; ++j)
-      BS(i, j) = timestep_s_ * joints_[i].damping * H_(joints_[i].velocity_index, j);
-  Eigen::MatrixXd I_BS = Eigen::MatrixXd::Identity(k, k) + BS;
-  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(k, k);
-  for (int i = 0; i < k; ++i) B(i, i) = timestep_s_ * joints_[i].damping;
-  damping_gain_ = I_BS.partialPivLu().solve(B);
+      scratch_kk_(i, j) = (i == j) + damping_[i] * H_(joints_[i].velocity_index, j);
+  lu_.compute(scratch_kk_);
+  damping_gain_ = lu_.inverse();
+  for (int j = 0; j < k; ++j) damping_gain_.col(j) *= damping_[j];
 
   // The free velocity change: h M^-1 f -> h (M + A)^-1 f.
   const btScalar* v = multibody_.getVelocityVector();
@@ -80,19 +85,6 @@ void MujocoJointInertia::correct(btScalar* delta) const {
   for (int i = 0; i < size_; ++i) delta[i] -= GK_.row(i).dot(correct_scratch_);
 }
 
-double MujocoJointInertia::corrected_inverse_mass(const btScalar* jacobian,
-                                                  const btScalar* delta) const {
-  // J P delta = J delta - (J G K) (E^T delta).
-  double result = 0.0;
-  for (int i = 0; i < size_; ++i) result += jacobian[i] * delta[i];
-  for (int j = 0; j < static_cast<int>(joints_.size()); ++j) {
-    double jgk = 0.0;
-    for (int i = 0; i < size_; ++i) jgk += jacobian[i] * GK_(i, j);
-    result -= jgk * delta[joints_[j].velocity_index];
-  }
-  return result;
-}
-
 void MujocoJointInertia::end_solve(const std::vector<double>& v_start) {
   const int k = static_cast<int>(joints_.size());
   // dv = v_free + the solver's impulses - v_start, then dv -> dv - H (I + B S)^-1 B E^T dv.
@@ -102,8 +94,8 @@ void MujocoJointInertia::end_solve(const std::vector<double>& v_start) {
     const int i = joints_[j].velocity_index;
     scratch_k_[j] = v[i] + dv_solver[i] - v_start[i];
   }
-  const Eigen::VectorXd z = damping_gain_ * scratch_k_;
-  scratch_n_.noalias() = -H_ * z;
+  correct_scratch_.noalias() = damping_gain_ * scratch_k_;
+  scratch_n_.noalias() = -H_ * correct_scratch_;
   multibody_.applyDeltaVeeMultiDof(scratch_n_.data(), 1.0);
   active_ = false;
 }

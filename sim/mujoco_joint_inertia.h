@@ -49,8 +49,6 @@ class MujocoJointInertia {
   bool active() const { return active_; }
   // Replaces an M^-1 J^T column (6 + dofs) by (M + A)^-1 J^T, in place.
   void correct(btScalar* delta) const;
-  // J (M + A)^-1 J^T of one side of a row: the row's Jacobian and its M^-1 J^T (both 6 + dofs).
-  double corrected_inverse_mass(const btScalar* jacobian, const btScalar* delta) const;
   // At the solver's finish (before Bullet adds the solver's velocity change): the substep's
   // velocity change through MuJoCo's implicit damping.
   void end_solve(const std::vector<double>& v_start);
@@ -66,9 +64,13 @@ class MujocoJointInertia {
   Eigen::MatrixXd GK_;                       // G K (size x k)
   Eigen::MatrixXd H_;                        // (M + A)^-1 E (size x k)
   Eigen::MatrixXd damping_gain_;             // (I + B S)^-1 B (k x k)
+  Eigen::MatrixXd EtG_;                      // E^T G (k x k)
+  Eigen::MatrixXd K_;                        // K (k x k)
+  Eigen::VectorXd damping_;                  // h D per joint
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;  // k x k
   Eigen::MatrixXd scratch_kk_;               // k x k
   Eigen::VectorXd scratch_k_;                // k
-  mutable Eigen::VectorXd correct_scratch_;  // k, for correct()
+  mutable Eigen::VectorXd correct_scratch_;  // k, for correct() and end_solve()
   Eigen::VectorXd scratch_n_;                // size
   std::vector<btScalar> unit_force_;         // scratch for Bullet's M^-1 products
   std::vector<btScalar> mobility_;           // scratch

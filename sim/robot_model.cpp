@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "sim/bullet_conversions.h"
+#include "sim/mujoco_contact_solver.h"
+#include "sim/mujoco_joint_inertia.h"
 #include "sim/physics_world.h"
 
 #ifndef NSR_DATA_DIR
@@ -218,12 +220,19 @@ Eigen::Vector3d RobotModel::angular_velocity_W(int frame) const {
           project_velocity(link, p, btVector3(0, 0, 1), zero)};
 }
 
-Eigen::Vector2d RobotModel::mujoco_inverse_weight(int bullet_link, const Eigen::Vector3d& p_WP) {
+void RobotModel::inverse_mass_times(const btScalar* force, btScalar* result) {
   // Bullet's M^-1 needs the articulated inertias, which a forward-dynamics pass of zero length
   // computes without changing the state.
   btMultiBody& body = *multibody_;
   body.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_r_, scratch_v_, scratch_m_,
                                                             false, false, false);
+  body.calcAccelerationDeltasMultiDof(force, result, scratch_r_, scratch_v_);
+  if (const MujocoJointInertia* inertia = world_.contact_solver().active_joint_inertia(&body))
+    inertia->correct(result);
+}
+
+Eigen::Vector2d RobotModel::mujoco_inverse_weight(int bullet_link, const Eigen::Vector3d& p_WP) {
+  btMultiBody& body = *multibody_;
   const int n = body.getNumDofs() + 6;
   std::vector<btScalar> jacobian(n), delta(n);
   const btVector3 zero(0, 0, 0);
@@ -234,10 +243,19 @@ Eigen::Vector2d RobotModel::mujoco_inverse_weight(int bullet_link, const Eigen::
     body.fillConstraintJacobianMultiDof(bullet_link, p, row >= 3 ? direction : zero,
                                         row >= 3 ? zero : direction, jacobian.data(), scratch_r_,
                                         scratch_v_, scratch_m_);
-    body.calcAccelerationDeltasMultiDof(jacobian.data(), delta.data(), scratch_r_, scratch_v_);
+    inverse_mass_times(jacobian.data(), delta.data());
     for (int i = 0; i < n; ++i) weight[row / 3] += jacobian[i] * delta[i] / 3.0;
   }
   return weight;
+}
+
+double RobotModel::mujoco_dof_inverse_weight(int joint) {
+  const int n = multibody_->getNumDofs() + 6;
+  const int index = joints_.at(joint).velocity_index;
+  std::vector<btScalar> force(n, 0.0), delta(n);
+  force[index] = 1.0;
+  inverse_mass_times(force.data(), delta.data());
+  return delta[index];
 }
 
 }  // namespace nsr::sim

@@ -33,13 +33,13 @@ enum class JointType { kRevolute, kContinuous, kPrismatic };
 struct JointInfo {
   std::string name;  // URDF joint name
   JointType type = JointType::kRevolute;
-  int bullet_link = -1;     // index of the Bullet link this joint moves
-  int velocity_index = -1;  // index into btMultiBody::getVelocityVector() (6 + dof offset)
-  bool has_limits = false;  // revolute and prismatic joints; continuous have none
-  double lower = 0.0;       // rad or m
-  double upper = 0.0;       // rad or m
-  double damping = 0.0;     // URDF <dynamics damping> (N m s/rad or N s/m)
-  double effort = 0.0;      // URDF effort limit (informational)
+  int bullet_link = -1;      // index of the Bullet link this joint moves
+  int velocity_index = -1;   // index into btMultiBody::getVelocityVector() (6 + dof offset)
+  bool has_limits = false;   // revolute and prismatic joints; continuous have none
+  double lower = 0.0;        // rad or m
+  double upper = 0.0;        // rad or m
+  double damping = 0.0;      // URDF <dynamics damping> (N m s/rad or N s/m)
+  double effort = 0.0;       // URDF effort limit (informational)
   bool soft_limits = false;  // limits modelled by a soft constraint: no hard limit, no projection
 };
 
@@ -130,9 +130,14 @@ class RobotModel : public PhysicsWorld::SubstepListener {
   Eigen::Vector3d point_velocity_W(int frame, const Eigen::Vector3d& p_WP) const;
   // World angular velocity of the body carrying `frame`.
   Eigen::Vector3d angular_velocity_W(int frame) const;
+  // M^-1 f for a generalised force f (6 + dofs) in the present configuration; with MuJoCo's
+  // armature, (M + A)^-1 f, while a solve applies it (sim/mujoco_joint_inertia).
+  void inverse_mass_times(const btScalar* force, btScalar* result);
   // MuJoCo's invweight0 of a Bullet link at the point p_WP in the present configuration: the mean
   // over the world axes of the diagonal of J M^-1 J^T, translation then rotation.
   Eigen::Vector2d mujoco_inverse_weight(int bullet_link, const Eigen::Vector3d& p_WP);
+  // MuJoCo's dof_invweight0 of a joint in the present configuration: (M^-1)_ii.
+  double mujoco_dof_inverse_weight(int joint);
 
   // ------------------------------------------------------------------ Bullet access for sim/
   btMultiBody& multibody() { return *multibody_; }

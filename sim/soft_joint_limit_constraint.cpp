@@ -5,9 +5,6 @@
 #include <stdexcept>
 
 #include "sim/island_id.h"
-#include "sim/mujoco_contact_solver.h"
-#include "sim/mujoco_joint_inertia.h"
-#include "sim/physics_world.h"
 #include "sim/robot_model.h"
 
 namespace nsr::sim {
@@ -72,17 +69,8 @@ void SoftJointLimitConstraint::createConstraintRows(btMultiBodyConstraintArray& 
     const JointInfo& joint = robot_.joints()[joints_[row]];
     btScalar* jacobian = jacobianA(row);
     // MuJoCo's dof_invweight0, once: (M^-1)_ii, the joint's mobility under a unit force.
-    if (inverse_weights_[row] <= 0) {
-      for (int i = 0; i < m_jacSizeA; ++i) jacobian[i] = i == joint.velocity_index ? 1 : 0;
-      std::vector<btScalar> delta(m_jacSizeA);
-      m_bodyA->calcAccelerationDeltasMultiDof(jacobian, delta.data(), data.scratch_r,
-                                              data.scratch_v);
-      // With MuJoCo's armature (sim/mujoco_joint_inertia): (M + A)^-1.
-      if (const MujocoJointInertia* inertia =
-              robot_.world().contact_solver().active_joint_inertia(m_bodyA))
-        inertia->correct(delta.data());
-      inverse_weights_[row] = delta[joint.velocity_index];
-    }
+    if (inverse_weights_[row] <= 0)
+      inverse_weights_[row] = robot_.mujoco_dof_inverse_weight(joints_[row]);
     // The violated side: r = q - lower (pushing up) or upper - q (pushing down), active below 0.
     const double q = robot_.joint_position(joints_[row]);
     const double sign = q < joint.lower ? 1.0 : -1.0;

@@ -3,13 +3,9 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 
 #include <cmath>
-#include <vector>
 
 #include "sim/bullet_conversions.h"
 #include "sim/island_id.h"
-#include "sim/mujoco_contact_solver.h"
-#include "sim/mujoco_joint_inertia.h"
-#include "sim/physics_world.h"
 #include "sim/robot_model.h"
 
 namespace nsr::sim {
@@ -103,29 +99,6 @@ int SoftWeldConstraint::row_weight(int row) const {
   return row / 3;
 }
 
-void SoftWeldConstraint::take_inverse_weights(btMultiBodyJacobianData& data) {
-  // MuJoCo's body_invweight0: the mean of J M^-1 J^T over the translation and over the
-  // (full-rate, world-axis) rotation Jacobians of F, with M + A where MuJoCo's armature is exact.
-  btMultiBody& body = *m_bodyA;
-  const MujocoJointInertia* inertia = robot_.world().contact_solver().active_joint_inertia(&body);
-  const btVector3 p_WF = to_bullet(Eigen::Vector3d(robot_.X_WF(frame_).translation()));
-  const btVector3 zero(0, 0, 0);
-  std::vector<btScalar> jacobian(m_jacSizeA), delta(m_jacSizeA);
-  inverse_weight_ = {0.0, 0.0};
-  for (int row = 0; row < 6; ++row) {
-    const bool angular = row >= 3;
-    const btVector3 axis(row % 3 == 0, row % 3 == 1, row % 3 == 2);
-    body.fillConstraintJacobianMultiDof(m_linkA, p_WF, angular ? axis : zero, angular ? zero : axis,
-                                        jacobian.data(), scratch_r_, scratch_v_, scratch_m_);
-    body.calcAccelerationDeltasMultiDof(jacobian.data(), delta.data(), data.scratch_r,
-                                        data.scratch_v);
-    if (inertia != nullptr) inertia->correct(delta.data());
-    double inverse_mass = 0.0;
-    for (int i = 0; i < m_jacSizeA; ++i) inverse_mass += jacobian[i] * delta[i];
-    inverse_weight_[row / 3] += inverse_mass / 3.0;
-  }
-}
-
 void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
                                               btMultiBodyJacobianData& data,
                                               const btContactSolverInfo& info) {
@@ -143,7 +116,10 @@ void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
   }
   // The inverse weights, once, from the first substep's rows (MuJoCo's invweight0).
   if (inverse_weight_[0] <= 0) {
-    take_inverse_weights(data);
+    // MuJoCo's body_invweight0 (at qpos0: here the first substep's configuration).
+    const Eigen::Vector2d weight =
+        robot_.mujoco_inverse_weight(m_linkA, robot_.X_WF(frame_).translation());
+    inverse_weight_ = {weight[0], weight[1]};
     if (options_.translation_inverse_weight > 0)
       inverse_weight_[0] = options_.translation_inverse_weight;
   }

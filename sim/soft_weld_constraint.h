@@ -61,9 +61,6 @@ class SoftWeldConstraint : public btMultiBodyConstraint, public PhysicsWorld::Su
   RobotModel& robot_;
   int frame_;
   SoftConstraintParameters parameters_;
-  // MuJoCo's invweight0 of F (translation, rotation), from the first substep's configuration.
-  void take_inverse_weights(btMultiBodyJacobianData& data);
-
   // Which inverse weight row `row` takes (0 translation, 1 rotation).
   int row_weight(int row) const;
 

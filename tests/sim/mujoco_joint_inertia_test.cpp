@@ -77,7 +77,10 @@ TEST(MujocoJointInertia, CorrectionIsTheInverseOfMassPlusDiagonalArmature) {
   const int a = joints[1].velocity_index - 6, b = joints[3].velocity_index - 6;
   const double want =
       expected(a, a) - 0.5 * (expected(a, b) + expected(b, a)) + 0.25 * expected(b, b);
-  EXPECT_NEAR(inertia.corrected_inverse_mass(jacobian.data(), delta.data()), want, 1e-9 * want);
+  inertia.correct(delta.data());
+  double inverse_mass_of_row = 0.0;
+  for (int i = 0; i < size; ++i) inverse_mass_of_row += jacobian[i] * delta[i];
+  EXPECT_NEAR(inverse_mass_of_row, want, 1e-9 * want);
 }
 
 TEST(MujocoJointInertia, RejectsBadJoints) {
