@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "sim/island_id.h"
 #include "sim/robot_model.h"
 #include "sim/soft_constraint.h"
 
@@ -13,11 +12,9 @@ namespace nsr::sim {
 
 JointSpringDamperConstraint::JointSpringDamperConstraint(RobotModel& robot,
                                                          std::vector<JointDrive> drives)
-    // Body B = body A with an all-zero Jacobian: the rows act within the robot only.
-    : btMultiBodyConstraint(
-          &robot.multibody(), &robot.multibody(),
-          drives.empty() ? -1 : robot.joints().at(drives.front().joint).bullet_link, -1,
-          static_cast<int>(drives.size()), false, MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
+    : RobotRowConstraint(robot,
+                         drives.empty() ? -1 : robot.joints().at(drives.front().joint).bullet_link,
+                         static_cast<int>(drives.size()), MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
       robot_(robot),
       drives_(std::move(drives)) {
   if (drives_.empty()) throw std::invalid_argument("JointSpringDamperConstraint: no drives");
@@ -36,12 +33,6 @@ void JointSpringDamperConstraint::finalizeMultiDof() {
   for (int row = 0; row < getNumRows(); ++row) jacobianA(row)[velocity_indices_[row]] = 1;
   m_numDofsFinalized = m_jacSizeBoth;
 }
-
-int JointSpringDamperConstraint::getIslandIdA() const {
-  return multibody_island_id(*m_bodyA, m_linkA);
-}
-
-int JointSpringDamperConstraint::getIslandIdB() const { return getIslandIdA(); }
 
 void JointSpringDamperConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
                                                        btMultiBodyJacobianData& data,

@@ -6,9 +6,9 @@
 // soft row the same force law is integrated implicitly and is stable for any gains:
 //   F = kp (q* - q - dt qdot') - kd qdot'   (qdot' = velocity at the end of the substep).
 
-#include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
-
 #include <vector>
+
+#include "sim/robot_row_constraint.h"
 
 namespace nsr::sim {
 
@@ -27,7 +27,7 @@ struct JointDrive {
 };
 
 // A set of implicit joint drives of one robot, solved with its contacts and constraints.
-class JointSpringDamperConstraint : public btMultiBodyConstraint {
+class JointSpringDamperConstraint : public RobotRowConstraint {
  public:
   // `robot` must outlive the constraint; the drives' joints must belong to it.
   JointSpringDamperConstraint(RobotModel& robot, std::vector<JointDrive> drives);
@@ -39,11 +39,8 @@ class JointSpringDamperConstraint : public btMultiBodyConstraint {
 
   // ------------------------------------------------------------------ btMultiBodyConstraint
   void finalizeMultiDof() override;
-  int getIslandIdA() const override;
-  int getIslandIdB() const override;
   void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                             const btContactSolverInfo& info) override;
-  void debugDraw(class btIDebugDraw*) override {}
 
  private:
   RobotModel& robot_;

@@ -4,7 +4,6 @@
 
 #include <stdexcept>
 
-#include "sim/island_id.h"
 #include "sim/robot_model.h"
 
 namespace nsr::sim {
@@ -15,11 +14,9 @@ namespace nsr::sim {
 
 SoftJointLimitConstraint::SoftJointLimitConstraint(RobotModel& robot, std::vector<int> joints,
                                                    const SoftConstraintParameters& parameters)
-    // One row per joint at most (a joint is past one of its limits at a time); body B = body A
-    // with an all-zero Jacobian: the rows act within the robot only.
-    : btMultiBodyConstraint(&robot.multibody(), &robot.multibody(),
-                            joints.empty() ? -1 : robot.joints().at(joints.front()).bullet_link, -1,
-                            static_cast<int>(joints.size()), false, MULTIBODY_CONSTRAINT_LIMIT),
+    // One row per joint at most (a joint is past one of its limits at a time).
+    : RobotRowConstraint(robot, joints.empty() ? -1 : robot.joints().at(joints.front()).bullet_link,
+                         static_cast<int>(joints.size()), MULTIBODY_CONSTRAINT_LIMIT),
       robot_(robot),
       joints_(std::move(joints)),
       parameters_(parameters),
@@ -43,12 +40,6 @@ void SoftJointLimitConstraint::finalizeMultiDof() {
   allocateJacobiansMultiDof();  // zero-filled; the rows set their own entry
   m_numDofsFinalized = m_jacSizeBoth;
 }
-
-int SoftJointLimitConstraint::getIslandIdA() const {
-  return multibody_island_id(*m_bodyA, m_linkA);
-}
-
-int SoftJointLimitConstraint::getIslandIdB() const { return getIslandIdA(); }
 
 // ---------------------------------------------------------------------------------------------
 // Per substep

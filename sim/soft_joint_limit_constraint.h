@@ -12,11 +12,10 @@
 // with v the joint velocity along the limit at the start of the substep and w MuJoCo's
 // dof_invweight0 ((M^-1)_ii in the first substep's configuration).
 
-#include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
-
 #include <vector>
 
 #include "sim/physics_world.h"
+#include "sim/robot_row_constraint.h"
 #include "sim/soft_constraint.h"
 
 namespace nsr::sim {
@@ -24,8 +23,7 @@ namespace nsr::sim {
 class RobotModel;
 
 // The soft limits of a set of joints of one robot.
-class SoftJointLimitConstraint : public btMultiBodyConstraint,
-                                 public PhysicsWorld::SubstepListener {
+class SoftJointLimitConstraint : public RobotRowConstraint, public PhysicsWorld::SubstepListener {
  public:
   // `joints` index RobotModel::joints() and must have limits; `robot` must outlive the constraint
   // (which listens to its world's substeps). Every joint gets `parameters` (solreflimit,
@@ -42,11 +40,8 @@ class SoftJointLimitConstraint : public btMultiBodyConstraint,
 
   // ------------------------------------------------------------------ btMultiBodyConstraint
   void finalizeMultiDof() override;
-  int getIslandIdA() const override;
-  int getIslandIdB() const override;
   void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                             const btContactSolverInfo& info) override;
-  void debugDraw(class btIDebugDraw*) override {}
 
  private:
   RobotModel& robot_;

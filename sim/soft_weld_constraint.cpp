@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "sim/bullet_conversions.h"
-#include "sim/island_id.h"
 #include "sim/robot_model.h"
 
 namespace nsr::sim {
@@ -13,10 +12,8 @@ namespace nsr::sim {
 SoftWeldConstraint::SoftWeldConstraint(RobotModel& robot, int frame,
                                        const SoftConstraintParameters& parameters,
                                        const SoftWeldOptions& options)
-    // Body B = body A with an all-zero Jacobian: the weld's other end is the fixed world.
-    : btMultiBodyConstraint(&robot.multibody(), &robot.multibody(),
-                            robot.frames().at(frame).bullet_link, -1, 6, false,
-                            MULTIBODY_CONSTRAINT_FIXED),
+    : RobotRowConstraint(robot, robot.frames().at(frame).bullet_link, 6,
+                         MULTIBODY_CONSTRAINT_FIXED),
       robot_(robot),
       frame_(frame),
       parameters_(parameters),
@@ -33,10 +30,6 @@ void SoftWeldConstraint::finalizeMultiDof() {
   allocateJacobiansMultiDof();
   m_numDofsFinalized = m_jacSizeBoth;
 }
-
-int SoftWeldConstraint::getIslandIdA() const { return multibody_island_id(*m_bodyA, m_linkA); }
-
-int SoftWeldConstraint::getIslandIdB() const { return getIslandIdA(); }
 
 void SoftWeldConstraint::before_substep(double dt_s) {
   // Violation r: position of F minus target (rows 0-2), then the orientation rows (3-5).

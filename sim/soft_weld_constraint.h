@@ -2,12 +2,11 @@
 // The benchmark's mocap weld: a soft 6-DoF constraint pulling one robot frame onto a target
 // pose in world, with MuJoCo's solref/solimp dynamics (critically damped, time constant 0.02 s).
 
-#include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
-
 #include <Eigen/Geometry>
 #include <array>
 
 #include "sim/physics_world.h"
+#include "sim/robot_row_constraint.h"
 #include "sim/soft_constraint.h"
 
 namespace nsr::sim {
@@ -33,7 +32,7 @@ struct SoftWeldOptions {
 // of the first substep (MuJoCo: body_invweight0 at qpos0), not the current A_ii. This matters
 // at the edge of the workspace, where the current A_ii would let the arm stretch 2 cm further
 // than MuJoCo's (x = 1.56 instead of 1.54 for a full +x action).
-class SoftWeldConstraint : public btMultiBodyConstraint, public PhysicsWorld::SubstepListener {
+class SoftWeldConstraint : public RobotRowConstraint, public PhysicsWorld::SubstepListener {
  public:
   // `robot` and its world must outlive the constraint, which registers itself with the world.
   SoftWeldConstraint(RobotModel& robot, int frame, const SoftConstraintParameters& parameters,
@@ -51,11 +50,8 @@ class SoftWeldConstraint : public btMultiBodyConstraint, public PhysicsWorld::Su
 
   // ------------------------------------------------------------------ btMultiBodyConstraint
   void finalizeMultiDof() override;
-  int getIslandIdA() const override;
-  int getIslandIdB() const override;
   void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                             const btContactSolverInfo& info) override;
-  void debugDraw(class btIDebugDraw*) override {}
 
  private:
   RobotModel& robot_;
