@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
+#include <string>
 
 #include "sim/joint_damping_forces.h"
 #include "sim/joint_spring_damper_constraint.h"
@@ -36,6 +38,28 @@ constexpr SoftConstraintParameters kWeldParameters{0.02, 1.0, 0.9, 0.95, 0.001, 
 // Sliding friction 1 everywhere on the robot; the fingers add torsional friction 0.05 m.
 constexpr double kRobotFriction = 1.0;
 constexpr double kFingerTorsionalFriction = 0.05;
+// The MJCF's torso lift joint (exact joints only): range [0.0386, 0.3861] m, damping 1e7 N s/m,
+// armature 1 kg. The benchmark starts it at qpos0 = 0, 3.86 cm below its lower limit, and the
+// soft limit lifts it against the damping through every episode (MuJoCo 2.2.2: 1.4 mm after
+// the setup, 7.4 mm after 50 more env steps).
+constexpr JointOverride kBenchmarkTorsoJoint{0.0386, 0.3861, 1e7};
+constexpr double kTorsoArmature = 1.0;
+// The MJCF's base: three slide joints (slide0..2) with damping 1e11 N s/m and no armature. The
+// damping is implicit, so the base barely moves, but MuJoCo's solver finds the constraint forces
+// with the base free (as far as its floor contacts let it): the weld then pulls the arm as
+// MuJoCo's.
+constexpr double kBenchmarkBaseSlideDamping = 1e11;
+// MuJoCo 2.2.2's dof_invweight0 of the benchmark's limited joints (measured with
+// ../shared/tools/mujoco_fetch, m->dof_invweight0): the soft limits' regulariser (exact joints
+// only). They differ from this model's own where MuJoCo's finger armature of 100 holds the
+// fingers (shoulder_pan 0.0737 against 0.150 here, shoulder_lift 0.340 against 0.278).
+const std::map<std::string, double> kBenchmarkDofInverseWeights = {
+    {"shoulder_pan_joint", 0.073664},  {"shoulder_lift_joint", 0.340356},
+    {"upperarm_roll_joint", 0.856392}, {"elbow_flex_joint", 0.682978},
+    {"forearm_roll_joint", 0.344623},  {"wrist_flex_joint", 0.809460},
+    {"wrist_roll_joint", 0.862378},    {"torso_lift_joint", 0.055460}};
+constexpr std::array<const char*, 3> kBaseSlideJointNames = {"base_slide_x", "base_slide_y",
+                                                             "base_slide_z"};
 // MuJoCo's invweight0 of the benchmark's fingers (1/kg, measured with MuJoCo 2.2.2 on the
 // Gymnasium-Robotics Fetch scene): their slide joints carry an armature of 100, which the
 // simulation's fingers do not (docs/physics.md), so the value computed from Bullet's mass matrix
@@ -50,7 +74,14 @@ UrdfLoadOptions fetch_load_options(const FetchRobotOptions& options) {
   UrdfLoadOptions load;
   load.X_WRoot = Eigen::Isometry3d::Identity();
   load.X_WRoot.translation() = options.p_WBase;
-  load.locked_joints["torso_lift_joint"] = options.torso_position_m;
+  if (options.exact_mujoco_joints) {
+    load.base_slide_joints = true;
+    load.base_slide_damping = kBenchmarkBaseSlideDamping;
+    load.joint_overrides["torso_lift_joint"] = kBenchmarkTorsoJoint;
+    load.soft_limit_joints.insert("torso_lift_joint");
+  } else {
+    load.locked_joints["torso_lift_joint"] = options.torso_position_m;
+  }
   if (options.block_gripper) {
     // Blocked fingers are welded shut (the spec's alternative to resetting them after each
     // step): no finger dofs, servos or limit rows to solve.
@@ -116,6 +147,11 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
   if (!options_.block_gripper)
     finger_joint_indices_ = {model_->joint_index("r_gripper_finger_joint"),
                              model_->joint_index("l_gripper_finger_joint")};
+  if (options_.exact_mujoco_joints) {
+    torso_joint_index_ = model_->joint_index("torso_lift_joint");
+    model_->set_joint_position(torso_joint_index_, options_.torso_position_m);
+    model_->update_kinematics();
+  }
   gripper_frame_ = model_->frame_index("gripper_link");
   grip_frame_ = model_->frame_index("grip");
 
@@ -130,6 +166,20 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
       drive.stiffness = kForearmRollStiffness;
     arm.push_back(drive);
   }
+  if (options_.exact_mujoco_joints)
+    for (const char* name : kBaseSlideJointNames) {
+      JointDrive slide;
+      slide.joint = model_->joint_index(name);
+      slide.damping = model_->joints()[slide.joint].damping;
+      arm.push_back(slide);
+      base_slide_joint_indices_.push_back(slide.joint);
+    }
+  if (torso_joint_index_ >= 0) {
+    JointDrive torso;
+    torso.joint = torso_joint_index_;
+    torso.damping = model_->joints()[torso_joint_index_].damping;
+    arm.push_back(torso);
+  }
   arm_damping_ = std::make_unique<JointDampingForces>(*model_, arm);
   if (options_.exact_mujoco_joints) {
     // MuJoCo's armature on the diagonal of M and its implicit damping (sim/mujoco_joint_inertia).
@@ -139,6 +189,12 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
       joints.push_back({info.velocity_index,
                         info.name == "forearm_roll_joint" ? kForearmRollArmature : kArmArmature,
                         info.damping});
+    }
+    const JointInfo& torso = model_->joints()[torso_joint_index_];
+    joints.push_back({torso.velocity_index, kTorsoArmature, torso.damping});
+    for (int slide : base_slide_joint_indices_) {
+      const JointInfo& info = model_->joints()[slide];
+      joints.push_back({info.velocity_index, 0.0, info.damping});
     }
     // The fingers keep their approximation (no armature; the servo row takes their damping): with
     // MuJoCo's armature of 100 here their squeeze on a grasped cube fell from MuJoCo's 166 N to
@@ -176,8 +232,13 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
   std::vector<int> limited;
   for (int joint : arm_joint_indices_)
     if (model_->joints()[joint].has_limits) limited.push_back(joint);
-  arm_limits_ =
-      std::make_unique<SoftJointLimitConstraint>(*model_, limited, SoftConstraintParameters{});
+  if (torso_joint_index_ >= 0) limited.push_back(torso_joint_index_);
+  std::vector<double> limit_inverse_weights;
+  if (options_.exact_mujoco_joints)
+    for (int joint : limited)
+      limit_inverse_weights.push_back(kBenchmarkDofInverseWeights.at(model_->joints()[joint].name));
+  arm_limits_ = std::make_unique<SoftJointLimitConstraint>(
+      *model_, limited, SoftConstraintParameters{}, std::move(limit_inverse_weights));
   world_.add_multibody_constraint(arm_limits_.get());
 }
 

@@ -30,7 +30,8 @@ struct FetchRobotOptions {
   std::string urdf_path = default_fetch_urdf_path();
   // World position of the base_link origin (Push and PickAndPlace: (0.6919, 0.7441, 0)).
   Eigen::Vector3d p_WBase{0.6919, 0.7441, 0.0};
-  // The torso lift is locked at this position (the benchmark holds it at 0).
+  // The torso lift is locked at this position (the benchmark's v1 semantics hold it at 0); with
+  // exact_mujoco_joints it starts there and moves as the MJCF's joint does.
   double torso_position_m = 0.0;
   // Blocked gripper (Reach, Push, Slide): a[3] is ignored and the fingers are held shut at 0
   // (welded to the gripper; the benchmark resets them to 0 after every step).
@@ -44,9 +45,11 @@ struct FetchRobotOptions {
 
   // MuJoCo's arm dynamics and weld exactly (docs/physics.md): the arm's armature on the diagonal
   // of the joint-space inertia and its joint damping implicit (sim/mujoco_joint_inertia), the
-  // weld's rows as MuJoCo 2.2.2's (SoftWeldOptions) and the mocap's orientation as
-  // mocap_set_action leaves it. false (the default for now): the approximation (the armature as
-  // link inertia, the rotation-vector weld to q_down).
+  // MJCF's torso joint (below its limit at the start, rising) and base slides (damping 1e11, on
+  // the floor), the weld's rows as MuJoCo 2.2.2's (SoftWeldOptions), the soft limits with
+  // MuJoCo's dof_invweight0 and the mocap's orientation as mocap_set_action leaves it. false (the
+  // default for now): the approximation (the armature as link inertia, the rotation-vector weld to
+  // q_down).
   bool exact_mujoco_joints = false;
 
   // Path of the project's robots/fetch.urdf (from the build's data folder).
@@ -144,6 +147,8 @@ class FetchRobot {
   std::unique_ptr<JointSpringDamperConstraint> finger_drive_;
   std::array<int, 7> arm_joint_indices_{};           // indices into model_->joints()
   std::array<int, 2> finger_joint_indices_{-1, -1};  // (r, l); -1 when blocked
+  std::vector<int> base_slide_joint_indices_;        // exact joints only
+  int torso_joint_index_ = -1;                       // torso_lift_joint (exact joints only)
   int gripper_frame_ = -1;                           // frame index of gripper_link
   int grip_frame_ = -1;                              // frame index of grip
 };

@@ -314,9 +314,13 @@ MujocoContactSolver::SideTerms MujocoContactSolver::fill_side(btMultiBodySolverC
     btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
     multibody->fillConstraintJacobianMultiDof(side.link, p_WC, angular, linear, jacobian,
                                               m_data.scratch_r, m_data.scratch_v, m_data.scratch_m);
-    multibody->calcAccelerationDeltasMultiDof(jacobian, delta, m_data.scratch_r, m_data.scratch_v);
-    if (const MujocoJointInertia* inertia = active_joint_inertia(multibody))
-      inertia->correct(delta);
+    // M^-1 J^T, with MuJoCo's armature where it applies (directly for a row on those joints only).
+    const MujocoJointInertia* inertia = active_joint_inertia(multibody);
+    if (inertia == nullptr || !inertia->solve_on_joints(jacobian, delta)) {
+      multibody->calcAccelerationDeltasMultiDof(jacobian, delta, m_data.scratch_r,
+                                                m_data.scratch_v);
+      if (inertia) inertia->correct(delta);
+    }
     const btScalar* qdot = multibody->getVelocityVector();
     const auto start = start_velocities_.find(multibody);
     const bool have_start =

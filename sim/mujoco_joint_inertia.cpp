@@ -17,9 +17,11 @@ MujocoJointInertia::MujocoJointInertia(btMultiBody& multibody, std::vector<Joint
       throw std::invalid_argument("MujocoJointInertia: velocity index " +
                                   std::to_string(joint.velocity_index) + " outside 6.." +
                                   std::to_string(size_ - 1));
-    if (!(joint.armature > 0) || joint.damping < 0)
-      throw std::invalid_argument("MujocoJointInertia: armature must be > 0 and damping >= 0");
+    if (joint.armature < 0 || joint.damping < 0)
+      throw std::invalid_argument("MujocoJointInertia: armature and damping must be >= 0");
   }
+  is_joint_.assign(size_, 0);
+  for (const Joint& joint : joints_) is_joint_[joint.velocity_index] = 1;
   G_.resize(size_, k);
   GK_.resize(size_, k);
   H_.resize(size_, k);
@@ -51,13 +53,15 @@ void MujocoJointInertia::begin_solve(const std::vector<double>& v_start) {
     unit_force_[joints_[j].velocity_index] = 0.0;
     for (int i = 0; i < size_; ++i) G_(i, j) = mobility_[i];
   }
-  // K = (A^-1 + E^T G)^-1, then G K and H = (M + A)^-1 E = G - G K E^T G.
+  // K = (A^-1 + E^T G)^-1 = (I + A E^T G)^-1 A (defined for a zero armature too), then G K
+  // and H = (M + A)^-1 E = G - G K E^T G.
   for (int i = 0; i < k; ++i)
     for (int j = 0; j < k; ++j) EtG_(i, j) = G_(joints_[i].velocity_index, j);
-  scratch_kk_ = EtG_;
-  for (int i = 0; i < k; ++i) scratch_kk_(i, i) += 1.0 / joints_[i].armature;
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j) scratch_kk_(i, j) = (i == j) + joints_[i].armature * EtG_(i, j);
   lu_.compute(scratch_kk_);
   K_ = lu_.inverse();
+  for (int j = 0; j < k; ++j) K_.col(j) *= joints_[j].armature;
   GK_.noalias() = G_ * K_;
   H_ = G_;
   H_.noalias() -= GK_ * EtG_;
@@ -83,6 +87,16 @@ void MujocoJointInertia::correct(btScalar* delta) const {
   const int k = static_cast<int>(joints_.size());
   for (int j = 0; j < k; ++j) correct_scratch_[j] = delta[joints_[j].velocity_index];
   for (int i = 0; i < size_; ++i) delta[i] -= GK_.row(i).dot(correct_scratch_);
+}
+
+bool MujocoJointInertia::solve_on_joints(const btScalar* jacobian, btScalar* delta) const {
+  for (int i = 0; i < size_; ++i)
+    if (jacobian[i] != 0 && !is_joint_[i]) return false;
+  // J^T = E c, so (M + A)^-1 J^T = (M + A)^-1 E c = H c.
+  const int k = static_cast<int>(joints_.size());
+  for (int j = 0; j < k; ++j) correct_scratch_[j] = jacobian[joints_[j].velocity_index];
+  for (int i = 0; i < size_; ++i) delta[i] = H_.row(i).dot(correct_scratch_);
+  return true;
 }
 
 void MujocoJointInertia::end_solve(const std::vector<double>& v_start) {

@@ -10,7 +10,8 @@
 //
 // This class gives Bullet's solve both, exactly, through low-rank corrections of Bullet's M^-1
 // (Woodbury's identity over the k joints that carry an armature, E the k columns of the identity):
-//   (M + E A E^T)^-1 x = P x,  P = I - G K E^T,  G = M^-1 E,  K = (A^-1 + E^T G)^-1;
+//   (M + E A E^T)^-1 x = P x,  P = I - G K E^T,  G = M^-1 E,  K = (I + A E^T G)^-1 A
+// (= (A^-1 + E^T G)^-1, and defined for a zero armature);
 // each substep G costs k of Bullet's M^-1 products. The solver (sim/mujoco_contact_solver)
 //   - at the start of its setup, replaces the free velocity change h M^-1 f by P of it;
 //   - replaces each row's M^-1 J^T by P of it (and the row's A_ii and terms with it);
@@ -34,7 +35,9 @@ class MujocoJointInertia {
     double damping = 0.0;
   };
 
-  // The joints of `multibody` (not owned) that carry an armature (> 0 each), stepped with dt.
+  // The joints of `multibody` (not owned) with an armature or a damping to take implicitly
+  // (armature >= 0: a joint without one, as MuJoCo's base slides, is only damped), stepped
+  // with dt.
   MujocoJointInertia(btMultiBody& multibody, std::vector<Joint> joints, double timestep_s);
 
   // The multibody it corrects.
@@ -49,6 +52,11 @@ class MujocoJointInertia {
   bool active() const { return active_; }
   // Replaces an M^-1 J^T column (6 + dofs) by (M + A)^-1 J^T, in place.
   void correct(btScalar* delta) const;
+  // Writes (M + A)^-1 J^T (6 + dofs) for a row J (6 + dofs) that is zero off this class's
+  // joints, as H E^T J^T, without an M^-1 product (a joint limit's row, or a contact on a body
+  // that only these joints move, as the base on its slides); returns false, writing nothing,
+  // for any other row.
+  bool solve_on_joints(const btScalar* jacobian, btScalar* delta) const;
   // At the solver's finish (before Bullet adds the solver's velocity change): the substep's
   // velocity change through MuJoCo's implicit damping.
   void end_solve(const std::vector<double>& v_start);
@@ -56,6 +64,7 @@ class MujocoJointInertia {
  private:
   btMultiBody& multibody_;
   std::vector<Joint> joints_;
+  std::vector<char> is_joint_;  // per velocity index (6 + dofs): one of joints_
   double timestep_s_;
   int size_;  // 6 + dofs
   bool active_ = false;

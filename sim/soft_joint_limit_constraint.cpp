@@ -13,7 +13,8 @@ namespace nsr::sim {
 // ---------------------------------------------------------------------------------------------
 
 SoftJointLimitConstraint::SoftJointLimitConstraint(RobotModel& robot, std::vector<int> joints,
-                                                   const SoftConstraintParameters& parameters)
+                                                   const SoftConstraintParameters& parameters,
+                                                   std::vector<double> inverse_weights)
     // One row per joint at most (a joint is past one of its limits at a time).
     : RobotRowConstraint(robot, joints.empty() ? -1 : robot.joints().at(joints.front()).bullet_link,
                          static_cast<int>(joints.size()), MULTIBODY_CONSTRAINT_LIMIT),
@@ -21,8 +22,11 @@ SoftJointLimitConstraint::SoftJointLimitConstraint(RobotModel& robot, std::vecto
       joints_(std::move(joints)),
       parameters_(parameters),
       start_velocities_(joints_.size(), 0.0),
-      inverse_weights_(joints_.size(), 0.0) {
+      inverse_weights_(std::move(inverse_weights)) {
   if (joints_.empty()) throw std::invalid_argument("SoftJointLimitConstraint: no joints");
+  if (inverse_weights_.empty()) inverse_weights_.assign(joints_.size(), 0.0);
+  if (inverse_weights_.size() != joints_.size())
+    throw std::invalid_argument("SoftJointLimitConstraint: one inverse weight per joint");
   for (int joint : joints_)
     if (!robot_.joints().at(joint).has_limits)
       throw std::invalid_argument("soft joint limit: joint '" + robot_.joints()[joint].name +

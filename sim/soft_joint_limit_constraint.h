@@ -10,7 +10,7 @@
 // (or upper - q), active while r < 0, impulse f >= 0 of
 //   (A + R) f = v + dt a_ref - J v_free,   a_ref = -b v - k d r,   R = (1 - d)/d w,
 // with v the joint velocity along the limit at the start of the substep and w MuJoCo's
-// dof_invweight0 ((M^-1)_ii in the first substep's configuration).
+// dof_invweight0 (given, or (M^-1)_ii in the first substep's configuration).
 
 #include <vector>
 
@@ -27,9 +27,11 @@ class SoftJointLimitConstraint : public RobotRowConstraint, public PhysicsWorld:
  public:
   // `joints` index RobotModel::joints() and must have limits; `robot` must outlive the constraint
   // (which listens to its world's substeps). Every joint gets `parameters` (solreflimit,
-  // solimplimit).
+  // solimplimit). `inverse_weights`: MuJoCo's dof_invweight0 per joint, where known (a value
+  // <= 0, or an empty vector, has it computed from the model in the first substep).
   SoftJointLimitConstraint(RobotModel& robot, std::vector<int> joints,
-                           const SoftConstraintParameters& parameters);
+                           const SoftConstraintParameters& parameters,
+                           std::vector<double> inverse_weights = {});
   ~SoftJointLimitConstraint() override;
   SoftJointLimitConstraint(const SoftJointLimitConstraint&) = delete;
   SoftJointLimitConstraint& operator=(const SoftJointLimitConstraint&) = delete;

@@ -139,6 +139,7 @@ class Loader {
   MeshLibrary& meshes_;
   const UrdfLoadOptions& options_;
   std::vector<Body> bodies_;
+  std::vector<std::shared_ptr<urdf::Joint>> base_slides_;  // options_.base_slide_joints only
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -350,7 +351,7 @@ void Loader::collect(const urdf::Link& link, int body_index, const Eigen::Isomet
 
 void Loader::compute_inertial_frame(Body& body, const std::string& element) const {
   MassProperties& mp = body.mass_properties;
-  if (mp.mass <= 0.0) {  // only the fixed base may be massless
+  if (mp.mass <= 0.0) {  // only the fixed base and base slide bodies may be massless
     body.X_LI = Eigen::Isometry3d::Identity();
     body.principal_moments.setZero();
     return;
@@ -472,8 +473,31 @@ std::unique_ptr<RobotModel> Loader::load() {
 
   Body base;
   base.primary_link = root->name;
-  bodies_.push_back(std::move(base));
-  collect(*root, 0, Eigen::Isometry3d::Identity());
+  int root_body = 0;
+  if (options_.base_slide_joints) {
+    // A massless fixed root at X_WRoot, two massless slide bodies (x, y), then the root link on
+    // the z slide: MuJoCo's three slide joints of one body.
+    base.primary_link.clear();
+    bodies_.push_back(std::move(base));
+    for (int axis = 0; axis < 3; ++axis) {
+      auto joint = std::make_shared<urdf::Joint>();
+      joint->name = std::string("base_slide_") + "xyz"[axis];
+      joint->type = urdf::Joint::PRISMATIC;
+      joint->axis = urdf::Vector3(axis == 0, axis == 1, axis == 2);
+      joint->dynamics = std::make_shared<urdf::JointDynamics>();
+      joint->dynamics->damping = options_.base_slide_damping;
+      base_slides_.push_back(joint);
+      Body slide;
+      slide.primary_link = axis < 2 ? joint->name : root->name;
+      slide.parent_body = root_body;
+      slide.joint = joint.get();
+      bodies_.push_back(std::move(slide));
+      root_body = static_cast<int>(bodies_.size()) - 1;
+    }
+  } else {
+    bodies_.push_back(std::move(base));
+  }
+  collect(*root, root_body, Eigen::Isometry3d::Identity());
   for (Body& body : bodies_) compute_inertial_frame(body, "link '" + body.primary_link + "'");
 
   auto model = std::make_unique<RobotModel>(world_, urdf_model->getName());
@@ -511,6 +535,13 @@ std::unique_ptr<RobotModel> Loader::load() {
         info.effort = joint.limits->effort;
       }
       if (joint.dynamics) info.damping = joint.dynamics->damping;
+      if (auto o = options_.joint_overrides.find(joint.name); o != options_.joint_overrides.end()) {
+        if (!info.has_limits)
+          fail("joint '" + joint.name + "'", "override of a joint without limits");
+        info.lower = o->second.lower;
+        info.upper = o->second.upper;
+        info.damping = o->second.damping;
+      }
       info.soft_limits = info.has_limits && options_.soft_limit_joints.count(joint.name) > 0;
       model->add_joint(info);
       if (info.has_limits) {

@@ -34,6 +34,14 @@ struct InertialOverride {
 };
 
 // How to load a URDF.
+// A joint's limits and damping as a simulation model has them, where it differs from the robot
+// description (the benchmark's MJCF torso: range [0.0386, 0.3861] m, damping 1e7 N s/m).
+struct JointOverride {
+  double lower = 0.0;    // rad or m
+  double upper = 0.0;    // rad or m
+  double damping = 0.0;  // N m s/rad or N s/m
+};
+
 struct UrdfLoadOptions {
   // Pose of the root link in world; the root is fixed there.
   Eigen::Isometry3d X_WRoot = Eigen::Isometry3d::Identity();
@@ -45,6 +53,13 @@ struct UrdfLoadOptions {
   // Rotor inertia (armature, kg m^2) added about a revolute joint's axis to its child body, as
   // MuJoCo's joint armature (approximated: Bullet has none; see docs/physics.md).
   std::map<std::string, double> joint_armature;
+  // MuJoCo's mobile base (the benchmark's MJCF): the root link moves on three slide joints along
+  // the root frame's x, y and z (named base_slide_x, base_slide_y, base_slide_z; no limits,
+  // this damping each), instead of being fixed at X_WRoot. Its colliders then touch the world.
+  bool base_slide_joints = false;
+  double base_slide_damping = 0.0;  // N s/m
+  // Limits and damping used instead of the URDF's for the named (limited, moving) joints.
+  std::map<std::string, JointOverride> joint_overrides;
   // Mass properties used instead of the URDF's for the named links (a simulation model may
   // differ from the robot description, as the benchmark's fingers do).
   std::map<std::string, InertialOverride> inertial_overrides;

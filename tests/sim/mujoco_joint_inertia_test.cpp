@@ -7,6 +7,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <iostream>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -83,34 +85,114 @@ TEST(MujocoJointInertia, CorrectionIsTheInverseOfMassPlusDiagonalArmature) {
   EXPECT_NEAR(inverse_mass_of_row, want, 1e-9 * want);
 }
 
+TEST(MujocoJointInertia, SolveOnJointsIsTheCorrectedProduct) {
+  // A row on the armature joints only (a joint limit's, a base contact's): H E^T J^T equals
+  // (M + A)^-1 J^T from Bullet's M^-1 product and the correction; any other row is refused.
+  std::unique_ptr<FetchEnv> env = make_fetch_env("FetchPickAndPlace");
+  env->step(Eigen::Vector4d(0.3, -0.2, 0.1, 0.5));
+  RobotModel& model = env->robot().model();
+  btMultiBody& body = model.multibody();
+  const int size = 6 + body.getNumDofs();
+  std::vector<MujocoJointInertia::Joint> joints;
+  for (int i = 0; i < 7; ++i)
+    joints.push_back(
+        {model.joints()[model.joint_index(kFetchArmJointNames[i])].velocity_index, 1.0, 50.0});
+  joints.back().armature = 0.0;  // one joint without an armature
+  MujocoJointInertia inertia(body, joints, 0.002);
+  const btScalar* v = body.getVelocityVector();
+  inertia.begin_solve(std::vector<double>(v, v + size));
+  const Eigen::MatrixXd inverse_mass = bullet_inverse_mass(body);
+  std::vector<btScalar> jacobian(size, 0.0), direct(size), expected(size, 0.0);
+  jacobian[joints[1].velocity_index] = 1.0;
+  jacobian[joints[6].velocity_index] = -0.5;
+  for (int i = 0; i < size; ++i)
+    for (int k = 0; k < size; ++k) expected[i] += inverse_mass(i, k) * jacobian[k];
+  inertia.correct(expected.data());
+  ASSERT_TRUE(inertia.solve_on_joints(jacobian.data(), direct.data()));
+  for (int i = 0; i < size; ++i)
+    EXPECT_NEAR(direct[i], expected[i], 1e-12 * inverse_mass.cwiseAbs().maxCoeff()) << i;
+  const int finger = model.joints()[model.joint_index("r_gripper_finger_joint")].velocity_index;
+  jacobian[finger] = 1.0;
+  const std::vector<btScalar> untouched = direct;
+  EXPECT_FALSE(inertia.solve_on_joints(jacobian.data(), direct.data()));
+  EXPECT_EQ(direct, untouched);
+}
+
+TEST(MujocoJointInertia, AZeroArmatureJointIsOnlyDamped) {
+  // MuJoCo's base slides: no armature, so (M + A)^-1 is M^-1 (the rows are not corrected).
+  std::unique_ptr<FetchEnv> env = make_fetch_env("FetchReach");
+  env->step(Eigen::Vector4d(0.3, -0.2, 0.1, 0.0));
+  RobotModel& model = env->robot().model();
+  btMultiBody& body = model.multibody();
+  const int size = 6 + body.getNumDofs();
+  const int joint = model.joints()[model.joint_index("elbow_flex_joint")].velocity_index;
+  MujocoJointInertia inertia(body, {{joint, 0.0, 50.0}}, 0.002);
+  const btScalar* v = body.getVelocityVector();
+  const std::vector<double> v_now(v, v + size);
+  inertia.begin_solve(v_now);
+  const Eigen::MatrixXd inverse_mass = bullet_inverse_mass(body);
+  for (int j = 6; j < size; ++j) {
+    std::vector<btScalar> delta(size);
+    for (int i = 0; i < size; ++i) delta[i] = inverse_mass(i, j);
+    inertia.correct(delta.data());
+    for (int i = 6; i < size; ++i) EXPECT_EQ(delta[i], inverse_mass(i, j)) << i << ", " << j;
+  }
+  inertia.end_solve(v_now);  // dv = 0: nothing to damp
+  for (int i = 0; i < size; ++i) EXPECT_NEAR(body.getVelocityVector()[i], v_now[i], 1e-15);
+}
+
 TEST(MujocoJointInertia, RejectsBadJoints) {
   std::unique_ptr<FetchEnv> env = make_fetch_env("FetchReach");
   btMultiBody& body = env->robot().model().multibody();
   EXPECT_THROW(MujocoJointInertia(body, {{3, 1.0, 0.0}}, 0.002), std::invalid_argument);
-  EXPECT_THROW(MujocoJointInertia(body, {{7, 0.0, 0.0}}, 0.002), std::invalid_argument);
+  EXPECT_THROW(MujocoJointInertia(body, {{7, -1.0, 0.0}}, 0.002), std::invalid_argument);
   EXPECT_THROW(MujocoJointInertia(body, {{7, 1.0, -1.0}}, 0.002), std::invalid_argument);
 }
 
-TEST(MujocoJointInertia, ExactJointsBringTheContactSetupsCloserToMujocos) {
+TEST(MujocoJointInertia, ExactJointsGiveMujocosSetups) {
   // initial_gripper_xpos of MuJoCo 2.2.2 (reference-numbers.md 3.1). With the armature as link
-  // inertia and the rotation-vector weld the Push and Slide setups end 5.0 and 6.1 mm from it;
-  // with MuJoCo's exact joints and weld rows 1.5 and 2.6 mm.
+  // inertia and the rotation-vector weld the Push and Slide setups end 5.0 and 6.1 mm from it.
+  // The exact model, measured: Push 0.58, Slide 1.01, Reach and PickAndPlace 0.10 mm. Without
+  // the base's slides (a fixed base) Push and Slide ended 3.1 and 2.9 mm off: MuJoCo's solver
+  // finds the weld's forces with the base free as far as its floor contacts let it, which also
+  // MuJoCo with a fixed base does not (fetch_mj with the slides' armature at 1e12: Push
+  // 1.351298, here with a fixed base 1.351275).
   const std::vector<std::pair<std::string, Eigen::Vector3d>> cases = {
       {"FetchPush", {1.348206, 0.748949, 0.413618}},
       {"FetchSlide", {0.996120, 0.748906, 0.412666}},
-      {"FetchReach", {1.341855, 0.749101, 0.534707}}};
+      {"FetchReach", {1.341855, 0.749101, 0.534707}},
+      {"FetchPickAndPlace", {1.341955, 0.749100, 0.534707}}};
   for (const auto& [task, reference] : cases) {
     FetchTaskConfig config = FetchTaskConfig::from_id(task);
     config.exact_mujoco_joints = true;
     FetchEnv env(config);
     const double error = (env.initial_gripper_position() - reference).norm();
-    EXPECT_LT(error, task == "FetchReach" ? 0.0003 : 0.003) << task;
-    const double default_error =
-        (make_fetch_env(task)->initial_gripper_position() - reference).norm();
-    if (task != "FetchReach") {
-      EXPECT_LT(error, 0.5 * default_error) << task;
+    std::cout << task << " exact setup: " << 1000 * error << " mm from MuJoCo's\n";
+    EXPECT_LT(error, task == "FetchPush" || task == "FetchSlide" ? 0.0012 : 0.0003) << task;
+  }
+}
+
+TEST(MujocoJointInertia, ExactTorsoRisesFromBelowItsLimitAsMujocos) {
+  // The MJCF starts the torso at qpos0 = 0, 3.86 cm below its lower limit; the soft limit lifts
+  // it against its damping of 1e7 through every episode. MuJoCo 2.2.2 (fetch_mj, FetchReach,
+  // zero actions): 1.250 mm after the setup, 1.382 / 2.556 / 7.365 mm after 1 / 10 / 50 steps.
+  FetchTaskConfig config = FetchTaskConfig::from_id("FetchReach");
+  config.exact_mujoco_joints = true;
+  FetchEnv env(config);
+  env.reset(std::uint64_t{0});
+  const RobotModel& model = env.robot().model();
+  const int torso = model.joint_index("torso_lift_joint");
+  EXPECT_NEAR(model.joint_position(torso), 0.001250, 0.00005);
+  const std::map<int, double> mujoco = {{1, 0.001382}, {10, 0.002556}, {50, 0.007365}};
+  for (int step = 1; step <= 50; ++step) {
+    env.step(Eigen::Vector4d::Zero());
+    if (mujoco.count(step)) {
+      EXPECT_NEAR(model.joint_position(torso), mujoco.at(step), 0.0001) << "step " << step;
     }
   }
+  // The base's slides (damping 1e11) hold it within a micrometre.
+  for (const char* slide : {"base_slide_x", "base_slide_y", "base_slide_z"})
+    EXPECT_LT(std::abs(model.joint_position(model.joint_index(slide))), 1e-6) << slide;
 }
 
 TEST(MujocoJointInertia, ExactJointsSaturateAtMujocosReachUnderFullPlusX) {

@@ -557,6 +557,53 @@ TEST(UrdfLoaderTest, PrismaticJointTranslatesAlongAxis) {
   expect_isometry_near(model.X_WF(hand), hand0, 1e-12, "hand does not move");
 }
 
+// MuJoCo's mobile base: three slide joints along the root frame's axes, unlimited and damped,
+// carry the root link; moving one translates every frame and changes nothing else.
+TEST(UrdfLoaderTest, BaseSlideJointsCarryTheRoot) {
+  UrdfLoadOptions options;
+  options.X_WRoot = oblique_root_pose();
+  options.base_slide_joints = true;
+  options.base_slide_damping = 1e3;
+  LoadedArm arm(options);
+  RobotModel& model = *arm.model;
+  const int axes[3] = {model.joint_index("base_slide_x"), model.joint_index("base_slide_y"),
+                       model.joint_index("base_slide_z")};
+  for (int joint : axes) {
+    EXPECT_EQ(model.joints()[joint].type, JointType::kPrismatic);
+    EXPECT_FALSE(model.joints()[joint].has_limits);
+    EXPECT_EQ(model.joints()[joint].damping, 1e3);
+  }
+  model.update_kinematics();
+  const int hand = model.frame_index("hand");
+  const int root = model.frame_index(model.frames().front().name);
+  expect_isometry_near(model.X_WF(root), options.X_WRoot, 1e-12, "root at X_WRoot");
+  const Eigen::Isometry3d hand0 = model.X_WF(hand);
+  model.set_joint_position(axes[1], 0.1);
+  model.set_joint_position(axes[2], -0.02);
+  model.update_kinematics();
+  const Eigen::Vector3d shift_W = options.X_WRoot.linear() * Eigen::Vector3d(0, 0.1, -0.02);
+  EXPECT_LE((model.X_WF(hand).translation() - hand0.translation() - shift_W).norm(), 1e-9);
+  EXPECT_LE((model.X_WF(hand).linear() - hand0.linear()).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// A joint override replaces the URDF's limits and damping; overriding an unlimited joint is an
+// error naming it.
+TEST(UrdfLoaderTest, JointOverrideReplacesLimitsAndDamping) {
+  UrdfLoadOptions options;
+  options.joint_overrides["slider"] = {0.01, 0.03, 9.0};
+  LoadedArm arm(options);
+  const JointInfo& slider = arm.model->joints()[arm.model->joint_index("slider")];
+  EXPECT_EQ(slider.lower, 0.01);
+  EXPECT_EQ(slider.upper, 0.03);
+  EXPECT_EQ(slider.damping, 9.0);
+
+  UrdfLoadOptions unlimited;
+  unlimited.joint_overrides["elbow"] = {0.0, 1.0, 1.0};
+  const std::string message = load_error(urdf_fixture("two_link_arm.urdf"), unlimited);
+  EXPECT_THAT(message, HasSubstr("two_link_arm.urdf"));
+  EXPECT_THAT(message, HasSubstr("elbow"));
+}
+
 // Bullet's link frames are the bodies' inertial frames: each sits at its body's (merged)
 // centre of mass, so the frames' X_IF carry the inertial offsets exactly.
 TEST(UrdfLoaderTest, BulletLinkFramesSitAtCentresOfMass) {
