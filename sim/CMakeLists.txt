@@ -14,6 +14,7 @@ add_library(nsr_sim
   physics_world.cpp
   pick_and_place_policy.cpp
   push_policy.cpp
+  robot_row_constraint.cpp
   reach_policy.cpp
   robot_model.cpp
   scripted_policy.cpp
@@ -34,3 +35,6 @@ target_link_libraries(nsr_sim
 target_include_directories(nsr_sim PRIVATE ${urdfdom_INCLUDE_DIRS})
 # VectorEnv's worker threads.
 target_link_libraries(nsr_sim PUBLIC Threads::Threads)
+# RobotRowConstraint::fill_robot_row sums as Bullet's fillMultiBodyConstraint (built without FMA)
+# does, so that the default model's rows stay bit-identical to Bullet's own.
+set_source_files_properties(robot_row_constraint.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

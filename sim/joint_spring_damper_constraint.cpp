@@ -38,16 +38,15 @@ void JointSpringDamperConstraint::createConstraintRows(btMultiBodyConstraintArra
                                                        btMultiBodyJacobianData& data,
                                                        const btContactSolverInfo& info) {
   if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+  begin_rows();
   const double dt = info.m_timeStep;
-  const btVector3 zero(0, 0, 0);
   for (int row = 0; row < getNumRows(); ++row) {
     const JointDrive& drive = drives_[row];
     const double k_eff = drive.stiffness * dt + drive.damping;  // N s/m (or N m s/rad)
     if (k_eff <= 0) continue;
     btMultiBodySolverConstraint& solver_row = rows.expandNonInitializing();
     const double v_now =
-        fillMultiBodyConstraint(solver_row, data, jacobianA(row), jacobianB(row), zero, zero, zero,
-                                zero, 0.0, info, -SIMD_INFINITY, SIMD_INFINITY);
+        fill_robot_row(solver_row, data, jacobianA(row), -SIMD_INFINITY, SIMD_INFINITY);
     solver_row.m_orgConstraint = this;
     solver_row.m_orgDofIndex = row;
     // Implicit spring-damper: lambda = dt (kp (q* - q) - (kp dt + kd) qdot').

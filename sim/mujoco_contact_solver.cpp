@@ -12,6 +12,7 @@
 
 #include "sim/bullet_conversions.h"
 #include "sim/mujoco_joint_inertia.h"
+#include "sim/robot_row_constraint.h"
 
 namespace nsr::sim {
 namespace {
@@ -379,6 +380,10 @@ void MujocoContactSolver::correct_rows(btAlignedObjectArray<btMultiBodySolverCon
   for (int i = first; i < rows.size(); ++i) {
     btMultiBodySolverConstraint& row = rows[i];
     if (!(row.m_jacDiagABInv > 0)) continue;  // a disabled row
+    // The robot's own rows (weld, limits, drives) are filled with the correction already.
+    if (const auto* own = dynamic_cast<const RobotRowConstraint*>(row.m_orgConstraint);
+        own != nullptr && own->rows_corrected())
+      continue;
     double inverse_mass_change = 0.0;
     if (row.m_multiBodyA)
       inverse_mass_change +=

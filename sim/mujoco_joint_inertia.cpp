@@ -90,7 +90,8 @@ void MujocoJointInertia::correct(btScalar* delta) const {
 }
 
 bool MujocoJointInertia::solve_on_joints(const btScalar* jacobian, btScalar* delta) const {
-  for (int i = 0; i < size_; ++i)
+  // A fixed base's six entries move nothing (Bullet fills them anyway).
+  for (int i = multibody_.hasFixedBase() ? 6 : 0; i < size_; ++i)
     if (jacobian[i] != 0 && !is_joint_[i]) return false;
   // J^T = E c, so (M + A)^-1 J^T = (M + A)^-1 E c = H c.
   const int k = static_cast<int>(joints_.size());

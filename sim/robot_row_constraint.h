@@ -17,11 +17,30 @@ class RobotRowConstraint : public btMultiBodyConstraint {
   int getIslandIdB() const override { return getIslandIdA(); }
   void debugDraw(class btIDebugDraw*) override {}
 
+  // Whether the rows of the last createConstraintRows already carry MuJoCo's joint inertia
+  // (sim/mujoco_joint_inertia): the solver must not correct them again.
+  bool rows_corrected() const { return rows_corrected_; }
+
  protected:
   // `rows` rows on the robot, attached to Bullet link `link` (which only names the island).
   RobotRowConstraint(RobotModel& robot, int link, int rows, btTypedMultiBodyConstraintType type)
-      : btMultiBodyConstraint(&robot.multibody(), &robot.multibody(), link, -1, rows, false, type) {
-  }
+      : btMultiBodyConstraint(&robot.multibody(), &robot.multibody(), link, -1, rows, false, type),
+        world_(robot.world()) {}
+
+  // Fills `row` (just appended by the caller) for the Jacobian `jacobian` (6 + dofs) on the
+  // robot, with impulse bounds [lower, upper], as Bullet's fillMultiBodyConstraint does for a
+  // row without position error and target velocity 0, but with the solve's M^-1 J^T: MuJoCo's
+  // (M + A)^-1 J^T where a joint inertia is active (H E^T J^T without an M^-1 product for a row
+  // on its joints only), and no body B (its Jacobian is zero: the solver skips it). Returns the
+  // row's velocity J v. Call begin_rows() first in each createConstraintRows.
+  double fill_robot_row(btMultiBodySolverConstraint& row, btMultiBodyJacobianData& data,
+                        const btScalar* jacobian, double lower, double upper);
+  // Starts a createConstraintRows: looks up the robot's active joint inertia.
+  void begin_rows();
+
+ private:
+  PhysicsWorld& world_;
+  bool rows_corrected_ = false;  // a joint inertia is active for this substep's rows
 };
 
 }  // namespace nsr::sim

@@ -58,8 +58,8 @@ void SoftJointLimitConstraint::createConstraintRows(btMultiBodyConstraintArray& 
                                                     btMultiBodyJacobianData& data,
                                                     const btContactSolverInfo& info) {
   if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+  begin_rows();
   const double dt = info.m_timeStep;
-  const btVector3 zero(0, 0, 0);
   for (int row = 0; row < getNumRows(); ++row) {
     const JointInfo& joint = robot_.joints()[joints_[row]];
     btScalar* jacobian = jacobianA(row);
@@ -74,8 +74,7 @@ void SoftJointLimitConstraint::createConstraintRows(btMultiBodyConstraintArray& 
     for (int i = 0; i < m_jacSizeA; ++i) jacobian[i] = i == joint.velocity_index ? sign : 0;
 
     btMultiBodySolverConstraint& solver_row = rows.expandNonInitializing();
-    const double v_now = fillMultiBodyConstraint(solver_row, data, jacobian, jacobianB(row), zero,
-                                                 zero, zero, zero, 0.0, info, 0.0, SIMD_INFINITY);
+    const double v_now = fill_robot_row(solver_row, data, jacobian, 0.0, SIMD_INFINITY);
     solver_row.m_orgConstraint = this;
     solver_row.m_orgDofIndex = row;
     const double d = parameters_.impedance(r);

@@ -94,16 +94,15 @@ int SoftWeldConstraint::row_weight(int row) const {
 
 void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
                                               btMultiBodyJacobianData& data,
-                                              const btContactSolverInfo& info) {
+                                              const btContactSolverInfo& /*info*/) {
   if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
-  const btVector3 zero(0, 0, 0);
+  begin_rows();
   // Fill the six rows first: their A_ii are known only then.
   const int first = rows.size();
   for (int row = 0; row < 6; ++row) {
     btMultiBodySolverConstraint& solver_row = rows.expandNonInitializing();
     solver_row_velocity_[row] =
-        fillMultiBodyConstraint(solver_row, data, jacobianA(row), jacobianB(row), zero, zero, zero,
-                                zero, 0.0, info, -SIMD_INFINITY, SIMD_INFINITY);
+        fill_robot_row(solver_row, data, jacobianA(row), -SIMD_INFINITY, SIMD_INFINITY);
     solver_row.m_orgConstraint = this;
     solver_row.m_orgDofIndex = row;
   }
