@@ -47,10 +47,10 @@ struct FetchRobotOptions {
   // of the joint-space inertia and its joint damping implicit (sim/mujoco_joint_inertia), the
   // MJCF's torso joint (below its limit at the start, rising) and base slides (damping 1e11, on
   // the floor), the weld's rows as MuJoCo 2.2.2's (SoftWeldOptions), the soft limits with
-  // MuJoCo's dof_invweight0 and the mocap's orientation as mocap_set_action leaves it. false (the
-  // default for now): the approximation (the armature as link inertia, the rotation-vector weld to
-  // q_down).
-  bool exact_mujoco_joints = false;
+  // MuJoCo's dof_invweight0 and the mocap's orientation as mocap_set_action leaves it. false: the
+  // faster approximation (the armature as link inertia, the rotation-vector weld to q_down, the
+  // torso locked and the base fixed). The fingers are the approximation's either way.
+  bool exact_mujoco_joints = true;
 
   // Path of the project's robots/fetch.urdf (from the build's data folder).
   static std::string default_fetch_urdf_path();

@@ -253,15 +253,16 @@ CLI::App* add_rollout_command(CLI::App& app, RolloutArguments& args) {
   rollout->add_option("--out", args.out, "Write every state of every episode to this CSV")
       ->type_name("FILE.csv");
   rollout->add_flag("--verbose", args.verbose, "One summary line per episode on stderr");
-  rollout->add_flag("--exact-mujoco-joints", args.exact_mujoco_joints,
-                    "MuJoCo's exact arm dynamics and weld (an experiment, docs/physics.md)");
+  rollout->add_flag("--approximate-joints", args.approximate_joints,
+                    "The faster approximate arm model instead of MuJoCo's exact one (armature as "
+                    "link inertia, fixed torso and base; docs/physics.md)");
   return rollout;
 }
 
 int run_rollout_command(const RolloutArguments& args, std::ostream& out, std::ostream& err) {
   // Check every value and read the action file before building anything.
   sim::FetchTaskConfig config = task_config(args.env);
-  config.exact_mujoco_joints = args.exact_mujoco_joints;
+  config.exact_mujoco_joints = !args.approximate_joints;
   const int seed = parse_integer("--seed", args.seed, 0, INT_MAX);
   const int episodes = parse_integer("--episodes", args.episodes, 1, kMaxRolloutEpisodes);
   const PolicyKind kind = policy_kind(args);

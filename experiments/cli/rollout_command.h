@@ -29,7 +29,7 @@ struct RolloutArguments {
   std::optional<std::string> gripper_xy;  // --gripper-xy X,Y (m, every episode's grip start)
   std::optional<std::string> out;         // --out FILE.csv (every state of every episode)
   bool verbose = false;                   // --verbose (one summary line per episode on stderr)
-  bool exact_mujoco_joints = false;       // --exact-mujoco-joints (FetchRobotOptions' option)
+  bool approximate_joints = false;        // --approximate-joints (FetchRobotOptions' option)
 };
 
 // ---------------------------------------------------------------------------------------------

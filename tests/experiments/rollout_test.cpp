@@ -333,9 +333,9 @@ TEST_F(RolloutTest, SameCommandGivesIdenticalCsv) {
   }
 }
 
-// --exact-mujoco-joints: under 30 full +x actions the grip stops where MuJoCo 2.2.2's does
-// (fetch_mj trace reach: x 1.548183), about 2 cm short of the default model's.
-TEST_F(RolloutTest, ExactMujocoJointsStopAtMujocosReach) {
+// Under 30 full +x actions the grip stops where MuJoCo 2.2.2's does (fetch_mj trace reach:
+// x 1.548183); with --approximate-joints about 2 cm further.
+TEST_F(RolloutTest, TheArmStopsAtMujocosReachUnlessApproximate) {
   const std::string actions = path("plus_x.actions");
   {
     std::ofstream file(actions);
@@ -346,7 +346,7 @@ TEST_F(RolloutTest, ExactMujocoJointsStopAtMujocosReach) {
     const std::string csv = path("reach.csv");
     std::vector<std::string> argv = {"rollout", "--env", "FetchReach", "--actions",
                                      actions,   "--out", csv};
-    if (exact) argv.push_back("--exact-mujoco-joints");
+    if (!exact) argv.push_back("--approximate-joints");
     const RunResult result = run(argv);
     ASSERT_EQ(result.exit_code, 0) << result.err;
     const auto rows = read_csv(csv);

@@ -884,10 +884,10 @@ TEST(FetchEnvSetup, InitialGripperPositions) {
               << ", diff (mm) " << (1000 * diff).transpose() << ", |diff| " << 1000 * diff.norm()
               << " mm\n"
               << std::defaultfloat << std::setprecision(6);
-    // The benchmark's own straight setup pull. Reach and PickAndPlace end in free space within
-    // 0.2 mm of MuJoCo's; Push and Slide land on the table on the way and slide on, ending 5-6 mm
-    // from MuJoCo's (the arm's path through the pull differs, docs/physics.md).
-    const double tolerance = task == "FetchPush" || task == "FetchSlide" ? 0.007 : 0.001;
+    // The benchmark's own straight setup pull. Reach and PickAndPlace end in free space 0.1 mm
+    // from MuJoCo's; Push and Slide land on the table on the way and slide on, ending 0.6 and
+    // 1.07 mm from it (the base's floor contacts: 2 here, MuJoCo's 3; docs/physics.md).
+    const double tolerance = task == "FetchSlide" ? 0.0012 : 0.001;
     EXPECT_LT(diff.norm(), tolerance) << task;
     EXPECT_NEAR((env->reset(std::uint64_t{0}).observation.head<3>() - p).norm(), 0, 1e-9) << task;
   }

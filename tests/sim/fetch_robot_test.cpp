@@ -29,8 +29,11 @@ const Eigen::Vector3d kZeroSlidesBase{0.2869, 0.2641, 0.0};
 // A benchmark scene: floor, the Reach/Push/PickAndPlace table and the robot.
 struct Scene {
   explicit Scene(bool block_gripper = false) : robot(world, options(block_gripper)) {
-    world.add_ground_plane(0.0);
-    world.add_static_box({1.3, 0.75, 0.2}, {0.25, 0.35, 0.2});
+    // MuJoCo's contacts with the floor (the base stands on it) and the table, as in FetchEnv.
+    SurfaceProperties surface;
+    surface.mujoco_contact = ContactMaterial{};
+    world.add_ground_plane(0.0, surface);
+    world.add_static_box({1.3, 0.75, 0.2}, {0.25, 0.35, 0.2}, surface);
   }
   static FetchRobotOptions options(bool block_gripper) {
     FetchRobotOptions o;
@@ -249,8 +252,10 @@ TEST(FetchRobotStability, RandomActionsStayFinite) {
 // never bring two arm links into contact, while the arm does touch the robot's body.
 TEST(FetchRobotCollision, ArmLinksNeverTouchEachOther) {
   PhysicsWorld world;
-  world.add_ground_plane(0.0);
-  world.add_static_box({1.3, 0.75, 0.2}, {0.25, 0.35, 0.2});
+  SurfaceProperties surface;
+  surface.mujoco_contact = ContactMaterial{};
+  world.add_ground_plane(0.0, surface);
+  world.add_static_box({1.3, 0.75, 0.2}, {0.25, 0.35, 0.2}, surface);
   FetchRobotOptions options;
   options.arm_self_collision = true;
   FetchRobot robot(world, options);

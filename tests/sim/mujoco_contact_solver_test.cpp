@@ -87,10 +87,11 @@ TEST(MujocoContacts, PushSetupPressesTheFingersIntoTheTableAsMujoco) {
             << c.cube_r_max << " (MuJoCo -0.00015); grip z " << env->initial_gripper_position().z()
             << " (MuJoCo 0.413618)\n";
   // MuJoCo: 8 finger-table contacts at distance -0.00243 .. -0.00245 (r = -0.00345 with the
-  // margin), 4 box-table at -0.00015; 3 base-floor contacts, which the fixed base here has not.
+  // margin), 4 box-table at -0.00015; 3 base-floor contacts (its mesh-plane collision makes at
+  // most 3), here 2 (Bullet's manifold of this project's base mesh).
   EXPECT_EQ(c.finger_table, 8);
   EXPECT_EQ(c.cube_table, 4);
-  EXPECT_EQ(c.other, 0);
+  EXPECT_EQ(c.other, 2);
   EXPECT_NEAR(c.finger_r_min, -0.00345, 0.0005);
   EXPECT_NEAR(c.finger_r_max, -0.00345, 0.0005);
   EXPECT_NEAR(c.cube_r_min, -0.00015, 0.00005);

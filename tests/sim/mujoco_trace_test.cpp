@@ -213,32 +213,31 @@ const std::vector<TraceCase> kTraces = {
     {"reach_demo",
      "FetchReach",
      {0.001, 0.002, 0.015},
-     "free space: 0.30 mm on average, 0.43 mm at worst"},
+     "free space: 0.44 mm on average, 0.48 mm at worst"},
     {"push_demo",
      "FetchPush",
-     {0.0065, 0.008, 0.005},
-     "5.4 mm mean, 5.8 mm at worst, block 2.3 mm: the setup leaves the grip 5 mm from MuJoCo's "
-     "(FetchEnvSetup.InitialGripperPositions)"},
+     {0.001, 0.0015, 0.003},
+     "0.62 mm mean, 0.72 mm at worst, block 1.3 mm: the setup leaves the grip 0.6 mm from "
+     "MuJoCo's (the base's 2 floor contacts against MuJoCo's 3)"},
     {"slide_demo_b",
      "FetchSlide",
-     {0.005, 0.015, 0.022},
-     "2.7 mm mean, 6.1 mm at worst; the puck ends 17 mm off: the launch starts 6 mm off and the "
-     "puck rocks on one contact point"},
+     {0.005, 0.015, 0.09},
+     "1.7 mm mean, 5.5 mm at worst; the puck ends 82 mm off: the fingers' kick at the launch "
+     "decides it (MuJoCo's own model variants put it 5-69 mm from MuJoCo's, docs/physics.md)"},
     {"reach_random_301",
      "FetchReach",
      {0.005, 0.015, 0.015},
      "uniform random actions, fingers on and off the table, shoulder_lift past its limit as far "
-     "as MuJoCo's soft limit lets it: 1.2 mm mean, 3.8 mm at worst (10.4 and 18.3 mm with rigid "
+     "as MuJoCo's soft limit lets it: 1.4 mm mean, 3.3 mm at worst (10.4 and 18.3 mm with rigid "
      "contacts and hard limits)"},
     {"push_random_302",
      "FetchPush",
-     {0.008, 0.015, 0.035},
-     "7.3 mm mean, 9.7 mm at worst (the setup leaves the grip 5 mm off); the block, struck by the "
-     "fingers, ends 29 mm off"},
+     {0.005, 0.015, 0.035},
+     "4.8 mm mean, 7.3 mm at worst; the block, struck by the fingers, ends 33 mm off"},
     {"pick_random_303",
      "FetchPickAndPlace",
      {0.005, 0.015, 0.015},
-     "4.3 mm mean, 9.5 mm at worst, at the edge of the workspace: shoulder_lift past its limit as "
+     "3.0 mm mean, 6.6 mm at worst, at the edge of the workspace: shoulder_lift past its limit as "
      "far as MuJoCo's soft limit lets it (12.3 and 22.7 mm with a hard limit)"},
 };
 
