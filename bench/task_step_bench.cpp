@@ -39,8 +39,11 @@ Eigen::Vector4d random_action(std::mt19937_64& rng) {
 // One env step of `id`; every 50th iteration also resets. Rates are per second of the
 // thread's CPU time (robust to other processes on the machine); the vector benchmark below uses
 // wall-clock time, as its worker threads' time is not the calling thread's.
-void BM_TaskStep(benchmark::State& state, const std::string& id) {
-  std::unique_ptr<nsr::sim::FetchEnv> env = nsr::sim::make_fetch_env(id);
+// `exact`: MuJoCo's exact arm model (the default), else the approximation.
+void BM_TaskStep(benchmark::State& state, const std::string& id, bool exact) {
+  nsr::sim::FetchTaskConfig config = nsr::sim::FetchTaskConfig::from_id(id);
+  config.exact_mujoco_joints = exact;
+  auto env = std::make_unique<nsr::sim::FetchEnv>(config);
   env->reset(std::uint64_t{1});
   std::mt19937_64 rng(2);
   Eigen::VectorXd action(4);
@@ -60,16 +63,29 @@ void BM_TaskStep(benchmark::State& state, const std::string& id) {
       benchmark::Counter(double(steps) / mujoco, benchmark::Counter::kIsRate);
   state.counters["mujoco_steps_per_s"] = mujoco;
 }
-BENCHMARK_CAPTURE(BM_TaskStep, FetchReach, std::string("FetchReach"))
+BENCHMARK_CAPTURE(BM_TaskStep, FetchReach, std::string("FetchReach"), true)
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(3.0);
-BENCHMARK_CAPTURE(BM_TaskStep, FetchPush, std::string("FetchPush"))
+BENCHMARK_CAPTURE(BM_TaskStep, FetchReach_approximate, std::string("FetchReach"), false)
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(3.0);
-BENCHMARK_CAPTURE(BM_TaskStep, FetchPickAndPlace, std::string("FetchPickAndPlace"))
+BENCHMARK_CAPTURE(BM_TaskStep, FetchPush, std::string("FetchPush"), true)
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(3.0);
-BENCHMARK_CAPTURE(BM_TaskStep, FetchSlide, std::string("FetchSlide"))
+BENCHMARK_CAPTURE(BM_TaskStep, FetchPush_approximate, std::string("FetchPush"), false)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(3.0);
+BENCHMARK_CAPTURE(BM_TaskStep, FetchPickAndPlace, std::string("FetchPickAndPlace"), true)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(3.0);
+BENCHMARK_CAPTURE(BM_TaskStep, FetchPickAndPlace_approximate, std::string("FetchPickAndPlace"),
+                  false)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(3.0);
+BENCHMARK_CAPTURE(BM_TaskStep, FetchSlide, std::string("FetchSlide"), true)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(3.0);
+BENCHMARK_CAPTURE(BM_TaskStep, FetchSlide_approximate, std::string("FetchSlide"), false)
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(3.0);
 
