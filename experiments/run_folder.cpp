@@ -113,7 +113,8 @@ std::filesystem::path RunFolder::checkpoint_file(int rank) const {
                             : "checkpoint.rank" + std::to_string(rank) + ".ckpt");
 }
 
-void RunFolder::create(const ExperimentConfig& config, const GitState& git, int processes) const {
+void RunFolder::create(const ExperimentConfig& config, const GitState& git, int processes,
+                       const std::string& simulator) const {
   if (std::filesystem::exists(config_file()))
     throw std::runtime_error(path_.string() + " already holds a run; continue it with `nsr train " +
                              "--resume " + path_.string() + "` or choose another name or seed");
@@ -129,6 +130,7 @@ void RunFolder::create(const ExperimentConfig& config, const GitState& git, int 
   metadata << "# nsr-bullet run metadata\n"
            << "git_commit: " << git.commit << "\n"
            << "git_dirty: " << (git.known ? (git.dirty ? "true" : "false") : "unknown") << "\n"
+           << "simulator: " << yaml_quoted(simulator) << "\n"
            << "started: " << now_iso8601() << "\n"
            << "host: " << host << "\n"
            << "cpu: " << yaml_quoted(read_cpu_model()) << "\n"
@@ -139,6 +141,19 @@ void RunFolder::create(const ExperimentConfig& config, const GitState& git, int 
            << "  # cycles x rollouts per worker x workers x processes\n";
   write_file_atomically(metadata_file(), metadata.str());
   write_file_atomically(config_file(), to_yaml(config));
+}
+
+std::string RunFolder::recorded_simulator() const {
+  std::ifstream file(metadata_file());
+  const std::string key = "simulator: ";
+  for (std::string line; std::getline(file, line);) {
+    if (line.rfind(key, 0) != 0) continue;
+    std::string value = line.substr(key.size());
+    if (value.size() >= 2 && value.front() == '"' && value.back() == '"')
+      value = value.substr(1, value.size() - 2);
+    return value;
+  }
+  return "";
 }
 
 ExperimentConfig RunFolder::load_config() const {

@@ -1,8 +1,9 @@
 #pragma once
 // The folder of one training run, runs/<name>/seed<k>/, and what lives in it:
 //   config.yaml        the resolved config (every key), written when the run starts
-//   metadata.yaml      the project's git commit and whether the tree was dirty, host, CPU model
-//                      and count, start time
+//   metadata.yaml      the project's git commit and whether the tree was dirty, the
+//                      simulator's fingerprint (sim/simulator_fingerprint), host, CPU model and
+//                      count, start time
 //   progress.csv       one row per cycle (experiments/progress_log)
 //   tensorboard/       TensorBoard event files with the same scalars
 //   checkpoint.ckpt    the latest checkpoint (rank r > 0 of an MPI run: checkpoint.rank<r>.ckpt)
@@ -61,10 +62,14 @@ class RunFolder {
   bool finished() const { return std::filesystem::exists(finished_marker()); }
   bool has_checkpoint() const { return std::filesystem::exists(checkpoint_file()); }
 
-  // Creates the folder and writes config.yaml and metadata.yaml for a new run. Throws
-  // std::runtime_error when the folder already holds a run (naming it, and suggesting
-  // `nsr train --resume`) or cannot be written.
-  void create(const ExperimentConfig& config, const GitState& git, int processes) const;
+  // Creates the folder and writes config.yaml and metadata.yaml for a new run made with the
+  // simulator whose fingerprint is `simulator`. Throws std::runtime_error when the folder
+  // already holds a run (naming it, and suggesting `nsr train --resume`) or cannot be written.
+  void create(const ExperimentConfig& config, const GitState& git, int processes,
+              const std::string& simulator) const;
+  // The simulator fingerprint metadata.yaml records ("" for a run from before fingerprints, or
+  // without metadata).
+  std::string recorded_simulator() const;
   // Reads back the run's config. Throws ConfigError.
   ExperimentConfig load_config() const;
   // Writes the `finished` marker with a one-line summary.

@@ -268,9 +268,12 @@ std::vector<SweepPoint> plan_sweep(const std::string& config_path,
 // The state of a point
 // ---------------------------------------------------------------------------------------------
 
-RunState run_state(const RunFolder& folder) {
+RunState run_state(const RunFolder& folder, const std::string& simulator) {
   if (folder.finished()) return RunState::kFinished;
-  if (folder.has_checkpoint()) return RunState::kResume;
+  if (folder.has_checkpoint()) {
+    const std::string recorded = folder.recorded_simulator();
+    return recorded.empty() || recorded == simulator ? RunState::kResume : RunState::kStale;
+  }
   if (std::filesystem::exists(folder.config_file())) return RunState::kRestart;
   return RunState::kNew;
 }
@@ -301,13 +304,21 @@ std::vector<std::string> differing_keys(const ExperimentConfig& a, const Experim
   return keys;
 }
 
+std::filesystem::path stale_folder_path(const RunFolder& folder) {
+  const std::string base = folder.path().string() + ".stale-" + folder.recorded_simulator();
+  std::filesystem::path path = base;
+  for (int n = 2; std::filesystem::exists(path); ++n) path = base + "-" + std::to_string(n);
+  return path;
+}
+
 std::vector<std::string> train_command_line(const std::string& config_path, const SweepPoint& point,
                                             RunState state) {
   switch (state) {
     case RunState::kResume:
       return {"train", "--resume", point.folder.string()};
     case RunState::kNew:
-    case RunState::kRestart: {
+    case RunState::kRestart:
+    case RunState::kStale: {
       std::vector<std::string> arguments{"train", config_path};
       arguments.insert(arguments.end(), point.overrides.begin(), point.overrides.end());
       return arguments;

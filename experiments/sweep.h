@@ -87,10 +87,17 @@ enum class RunState {
   kResume,    // a checkpoint is there: `nsr train --resume DIR`
   kRestart,   // config.yaml but no checkpoint (killed before its first one): the folder's files
               // are removed (clear_run_folder) and the run starts new
+  kStale,     // a checkpoint made with another simulator build (metadata.yaml's fingerprint):
+              // the folder is moved aside (stale_folder_path) and the run starts new
 };
 
-// The state of the run folder `folder`.
-RunState run_state(const RunFolder& folder);
+// The state of the run folder `folder` for a sweep whose runs use the simulator with
+// fingerprint `simulator`.
+RunState run_state(const RunFolder& folder, const std::string& simulator);
+
+// Where a stale run folder is moved: <folder>.stale-<its fingerprint>, with -2, -3, ... appended
+// when that exists.
+std::filesystem::path stale_folder_path(const RunFolder& folder);
 
 // Removes everything in `folder` except the entries named in `keep` (e.g. "sweep.log"); a
 // missing folder is left missing. Throws std::runtime_error naming what cannot be removed.

@@ -12,6 +12,7 @@
 #include "experiments/video_cameras.h"
 #include "rl/checkpoint.h"
 #include "sim/fetch_env.h"
+#include "sim/simulator_fingerprint.h"
 
 namespace nsr::experiments {
 
@@ -32,7 +33,8 @@ TrainingRun::TrainingRun(const ExperimentConfig& config, const RunFolder& folder
     rl::read_checkpoint(folder_.checkpoint_file(rank_).string(), *trainer_);
     resumed_ = true;
   } else if (rank_ == 0) {
-    folder_.create(config_, read_git_state(NSR_DATA_DIR), processes_);
+    folder_.create(config_, read_git_state(NSR_DATA_DIR), processes_,
+                   sim::default_simulator_fingerprint());
   }
   // Every rank waits until rank 0 has made the folder (a sum is a barrier).
   if (reducer_) {

@@ -18,6 +18,7 @@ add_library(nsr_sim
   reach_policy.cpp
   robot_model.cpp
   scripted_policy.cpp
+  simulator_fingerprint.cpp
   single_point_contact.cpp
   soft_constraint.cpp
   soft_joint_limit_constraint.cpp

@@ -26,6 +26,7 @@
 #include "experiments/experiment_config.h"
 #include "experiments/run_folder.h"
 #include "experiments/sweep.h"
+#include "sim/simulator_fingerprint.h"
 
 extern char** environ;  // the process's environment (POSIX)
 
@@ -275,6 +276,8 @@ int run_sweep_command(const SweepArguments& args, std::ostream& out, std::ostrea
   }
   const experiments::ProcessShare share = experiments::process_share_from_environment();
   const std::string program = args.program.empty() ? "/proc/self/exe" : args.program;
+  // The simulator the runs are made with (this build's: the runs' program is this one).
+  const std::string& simulator = sim::default_simulator_fingerprint();
   if (::access(program.c_str(), X_OK) != 0)
     throw std::runtime_error("cannot run " + program + ": " + std::strerror(errno));
   const std::vector<std::string> environment = child_environment();
@@ -319,6 +322,13 @@ int run_sweep_command(const SweepArguments& args, std::ostream& out, std::ostrea
         experiments::clear_run_folder(folder, {kSweepLogName});
         verb = "restarted ";
         detail = " (it had no checkpoint: its old files were removed)";
+      } else if (state == experiments::RunState::kStale) {
+        const std::string recorded = folder.recorded_simulator();
+        const std::filesystem::path aside = experiments::stale_folder_path(folder);
+        std::filesystem::rename(folder.path(), aside);
+        verb = "restarted ";
+        detail = " (made with another simulator build, " + recorded + ": moved to " +
+                 aside.string() + ")";
       } else if (state == experiments::RunState::kResume) {
         verb = "resumed   ";
         detail = " (from its checkpoint" + config_note(point) + ")";
@@ -379,7 +389,7 @@ int run_sweep_command(const SweepArguments& args, std::ostream& out, std::ostrea
     while (!stopping && next < mine.size()) {
       const experiments::SweepPoint& point = *mine[next];
       const experiments::RunState state =
-          experiments::run_state(experiments::RunFolder(point.folder));
+          experiments::run_state(experiments::RunFolder(point.folder), simulator);
       if (state == experiments::RunState::kFinished) {
         say(tag(point) + "skipped   " + point.folder.string() + " (finished" + config_note(point) +
             ")");

@@ -16,6 +16,7 @@
 #ifdef NSR_HAVE_MPI
 #include "rl/mpi_reducer.h"
 #include "rl/mpi_session.h"
+#include "sim/simulator_fingerprint.h"
 #endif
 
 namespace nsr::cli {
@@ -106,6 +107,9 @@ CLI::App* add_train_command(CLI::App& app, TrainArguments& args) {
                     "CONFIG (a YAML file) then key=value overrides");
   train->add_option("--resume", args.resume, "continue the run in RUN_DIR from its checkpoint");
   train->add_flag("--quiet", args.quiet, "no progress output (train.log is still written)");
+  train->add_flag("--any-simulator", args.any_simulator,
+                  "with --resume: continue a run made with another simulator build (its "
+                  "fingerprint in metadata.yaml differs: the run would mix two simulators)");
   return train;
 }
 
@@ -114,9 +118,19 @@ int run_train_command(const TrainArguments& args, std::ostream& out, std::ostrea
   std::vector<std::string> overrides = args.positional;
   std::optional<experiments::RunFolder> folder;
   experiments::ExperimentConfig config;
+  if (args.any_simulator && !args.resume) throw UsageError("--any-simulator needs --resume");
   if (args.resume) {
     folder.emplace(*args.resume);
     config = folder->load_config();
+    // A run continues with the simulator it was made with, or not at all (unless asked).
+    const std::string recorded = folder->recorded_simulator();
+    if (!args.any_simulator && !recorded.empty() &&
+        recorded != sim::default_simulator_fingerprint())
+      throw std::runtime_error(
+          folder->metadata_file().string() + ": the run was made with simulator " + recorded +
+          ", this build's is " + sim::default_simulator_fingerprint() +
+          " (the physics changed): resuming would mix the two; start the run again, or "
+          "resume with --any-simulator");
     for (const std::string& text : overrides) {
       if (text.find('=') == std::string::npos)
         throw UsageError("with --resume only key=value overrides may follow, got '" + text + "'");

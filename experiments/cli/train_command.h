@@ -21,6 +21,7 @@ struct TrainArguments {
   std::vector<std::string> positional;  // CONFIG then overrides, or only overrides with --resume
   std::optional<std::string> resume;    // --resume RUN_DIR
   bool quiet = false;                   // --quiet: no progress output (the log is still written)
+  bool any_simulator = false;           // --any-simulator: resume a run of another simulator build
   bool interactive = false;             // set by the app: stdout is a terminal
 };
 

@@ -45,9 +45,12 @@ TEST(RunFolderTest, MetadataNamesTheCommitHostAndCpu) {
   config.runs_dir = (folder / "runs").string();
   config.name = "meta";
   const RunFolder run(RunFolder::path_for(config));
-  run.create(config, GitState{"0123abcd", true, true}, 1);
+  EXPECT_EQ(run.recorded_simulator(), "");  // no metadata yet
+  run.create(config, GitState{"0123abcd", true, true}, 1, "89abcdef01234567");
   const YAML::Node metadata = YAML::LoadFile(run.metadata_file().string());
   EXPECT_EQ(metadata["git_commit"].as<std::string>(), "0123abcd");
+  EXPECT_EQ(metadata["simulator"].as<std::string>(), "89abcdef01234567");
+  EXPECT_EQ(run.recorded_simulator(), "89abcdef01234567");
   EXPECT_EQ(metadata["git_dirty"].as<std::string>(), "true");
   EXPECT_FALSE(metadata["host"].as<std::string>().empty());
   EXPECT_EQ(metadata["cpu"].as<std::string>(), read_cpu_model());

@@ -26,6 +26,7 @@
 
 #include "experiments/progress_log.h"
 #include "experiments/run_folder.h"
+#include "sim/simulator_fingerprint.h"
 #include "tests/experiments/child_process.h"
 #include "tests/experiments/run_in_process.h"
 
@@ -330,13 +331,41 @@ TEST_F(SweepTest, KilledSweepSkipsFinishedRunsAndResumesTheOtherFromItsCheckpoin
   expect_complete_progress(second);
 }
 
+// A stopped run made with another simulator build is not resumed (that would mix two
+// simulators): its folder is moved aside, whole, and the run starts again.
+TEST_F(SweepTest, RunOfAnotherSimulatorBuildIsMovedAsideAndStartsAgain) {
+  ASSERT_EQ(sweep({"--seeds", "1"}).exit_code, 0);
+  const fs::path folder = run_folder("tiny", 1);
+  fs::remove(folder / "finished");
+  const fs::path metadata = folder / "metadata.yaml";
+  std::string text = read_text(metadata);
+  const std::string own = "simulator: \"" + sim::default_simulator_fingerprint() + "\"";
+  ASSERT_NE(text.find(own), std::string::npos) << text;
+  text.replace(text.find(own), own.size(), "simulator: \"0000000000000000\"");
+  std::ofstream(metadata) << text;
+  ASSERT_EQ(run_state(RunFolder(folder), sim::default_simulator_fingerprint()), RunState::kStale);
+  ASSERT_EQ(run_state(RunFolder(folder), "0000000000000000"), RunState::kResume);
+
+  const RunResult again = sweep({"--seeds", "1"});
+  ASSERT_EQ(again.exit_code, 0) << again.out << again.err;
+  const fs::path aside = folder.string() + ".stale-0000000000000000";
+  EXPECT_NE(again.out.find("] restarted " + folder.string() +
+                           " (made with another simulator build, 0000000000000000: moved to " +
+                           aside.string() + ")"),
+            std::string::npos)
+      << again.out;
+  EXPECT_TRUE(fs::exists(aside / "checkpoint.ckpt"));
+  EXPECT_TRUE(fs::exists(folder / "finished"));
+  EXPECT_EQ(RunFolder(folder).recorded_simulator(), sim::default_simulator_fingerprint());
+}
+
 TEST_F(SweepTest, RunKilledBeforeItsFirstCheckpointStartsAgainFromScratch) {
   ASSERT_EQ(sweep({"--seeds", "1"}).exit_code, 0);
   const fs::path folder = run_folder("tiny", 1);
   // As if killed before its first checkpoint: a config.yaml and rows, no checkpoint.
   fs::remove(folder / "checkpoint.ckpt");
   fs::remove(folder / "finished");
-  ASSERT_EQ(run_state(RunFolder(folder)), RunState::kRestart);
+  ASSERT_EQ(run_state(RunFolder(folder), sim::default_simulator_fingerprint()), RunState::kRestart);
 
   const RunResult again = sweep({"--seeds", "1"});
   ASSERT_EQ(again.exit_code, 0) << again.out << again.err;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -18,6 +19,7 @@
 #include "experiments/progress_log.h"
 #include "experiments/tensorboard_writer.h"
 #include "render/video_encoder.h"
+#include "sim/simulator_fingerprint.h"
 #include "tests/experiments/run_in_process.h"
 #include "tests/experiments/scratch_folder.h"
 
@@ -233,6 +235,41 @@ TEST_F(TrainCommandTest, EvaluationVideosOfSeveralCamerasWithCaptions) {
   EXPECT_EQ(failed.exit_code, 2);
   EXPECT_EQ(failed.err,
             "nsr train: error: " + bad + ":2: key 'video_camera': camera 'top' listed twice\n");
+}
+
+// A run resumes only with the simulator it was made with (metadata.yaml's fingerprint), unless
+// --any-simulator says so.
+TEST_F(TrainCommandTest, ResumeRefusesAnotherSimulatorBuild) {
+  const std::string config = tiny_config(1);
+  ASSERT_EQ(run({"train", config}).exit_code, 0);
+  const fs::path metadata = run_folder() / "metadata.yaml";
+  std::ifstream in(metadata);
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string own = "simulator: \"" + sim::default_simulator_fingerprint() + "\"";
+  ASSERT_NE(text.find(own), std::string::npos) << text;
+  text.replace(text.find(own), own.size(), "simulator: \"0000000000000000\"");
+  std::ofstream(metadata) << text;
+  fs::remove(run_folder() / "finished");
+  const std::string checkpoint_before = [&] {
+    std::ifstream file(run_folder() / "checkpoint.ckpt", std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(file)), {});
+  }();
+
+  const auto refused = run({"train", "--resume", run_folder().string(), "epochs=2"});
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.err.find("made with simulator 0000000000000000, this build's is " +
+                             sim::default_simulator_fingerprint()),
+            std::string::npos)
+      << refused.err;
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+  std::ifstream after(run_folder() / "checkpoint.ckpt", std::ios::binary);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(after)), {}), checkpoint_before);
+
+  const auto resumed =
+      run({"train", "--resume", run_folder().string(), "--any-simulator", "epochs=2"});
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_TRUE(fs::exists(run_folder() / "finished"));
+  EXPECT_EQ(run({"train", config, "--any-simulator"}).exit_code, 2);  // only with --resume
 }
 
 TEST_F(TrainCommandTest, ResumeNeedsARunFolder) {
