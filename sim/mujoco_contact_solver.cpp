@@ -1,6 +1,9 @@
 #include "sim/mujoco_contact_solver.h"
 
 #include <BulletCollision/CollisionDispatch/btCollisionObject.h>
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -9,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 
 #include "sim/bullet_conversions.h"
 #include "sim/mujoco_joint_inertia.h"
@@ -38,6 +42,39 @@ MujocoContactDistance mujoco_contact_distance(double bullet_distance, const Cont
   const double reported = a.box && b.box ? 0.5 * geometric : geometric;  // mjc_BoxBox's half depth
   result.r = reported - margin;
   return result;
+}
+
+std::vector<PlaneMeshPoint> plane_mesh_points(const std::vector<Eigen::Vector3d>& p_HV,
+                                              const Eigen::Isometry3d& X_WH,
+                                              const Eigen::Vector3d& p_WP,
+                                              const Eigen::Vector3d& n_W, double margin_m) {
+  constexpr int kMaxPlaneMesh = 3;             // MuJoCo 2.2.2's maxplanemesh
+  constexpr double kTolerancePlaneMesh = 0.3;  // and tolplanemesh (x the bounding radius)
+  std::vector<PlaneMeshPoint> points;
+  if (p_HV.empty()) return points;
+  // The support point along -n, and the mesh's bounding radius about its frame's origin.
+  int deepest = 0;
+  double deepest_distance = std::numeric_limits<double>::infinity();
+  double radius = 0.0;
+  for (std::size_t i = 0; i < p_HV.size(); ++i) {
+    const double distance = n_W.dot(X_WH * p_HV[i] - p_WP);
+    if (distance < deepest_distance) {
+      deepest_distance = distance;
+      deepest = static_cast<int>(i);
+    }
+    radius = std::max(radius, p_HV[i].norm());
+  }
+  if (deepest_distance > margin_m) return points;
+  points.push_back({X_WH * p_HV[deepest], p_HV[deepest], deepest_distance});
+  for (std::size_t i = 0; i < p_HV.size() && points.size() < kMaxPlaneMesh; ++i) {
+    if (static_cast<int>(i) == deepest) continue;
+    const Eigen::Vector3d p_WV = X_WH * p_HV[i];
+    const double distance = n_W.dot(p_WV - p_WP);
+    if (!(distance < margin_m)) continue;
+    if ((p_WV - points.front().p_WV).norm() < kTolerancePlaneMesh * radius) continue;
+    points.push_back({p_WV, p_HV[i], distance});
+  }
+  return points;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -138,6 +175,16 @@ btScalar MujocoContactSolver::solveGroupCacheFriendlySetup(
     if (a.multibody == nullptr && b.multibody == nullptr && a.solver_body == m_fixedBodyId &&
         b.solver_body == m_fixedBodyId)
       continue;  // two fixed things
+    // A convex mesh on a MuJoCo plane: MuJoCo's plane-mesh points instead of Bullet's.
+    const btCollisionObject* hull_object = body_a.geom.plane   ? object_b
+                                           : body_b.geom.plane ? object_a
+                                                               : nullptr;
+    if (hull_object &&
+        (hull_object->getCollisionShape()->getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE ||
+         hull_object->getCollisionShape()->isCompound())) {
+      add_plane_mesh_contacts(object_a, object_b, body_a, body_b, a, b, infoGlobal);
+      continue;
+    }
     for (int j = 0; j < manifold->getNumContacts(); ++j) {
       const btManifoldPoint& point = manifold->getContactPoint(j);
       const ContactGeom& geom_a = body_a.geom_of_part(point.m_index0);
@@ -201,6 +248,70 @@ MujocoContactSolver::RowSide MujocoContactSolver::row_side(btCollisionObject& ob
 // ---------------------------------------------------------------------------------------------
 // One contact: its pyramid edges
 // ---------------------------------------------------------------------------------------------
+
+void MujocoContactSolver::add_plane_mesh_contacts(btCollisionObject* object_a,
+                                                  btCollisionObject* object_b,
+                                                  const ContactBody& body_a,
+                                                  const ContactBody& body_b, const RowSide& a,
+                                                  const RowSide& b,
+                                                  const btContactSolverInfo& info) {
+  const bool plane_is_a = body_a.geom.plane;
+  const btCollisionObject& plane = plane_is_a ? *object_a : *object_b;
+  const btCollisionObject& hull = plane_is_a ? *object_b : *object_a;
+  const ContactGeom& plane_geom = plane_is_a ? body_a.geom : body_b.geom;
+  // The plane: the top face of the box.
+  const auto& box = static_cast<const btBoxShape&>(*plane.getCollisionShape());
+  const Eigen::Isometry3d X_WB = to_eigen(plane.getWorldTransform());
+  const Eigen::Vector3d n_W = X_WB.linear().col(2);
+  const Eigen::Vector3d p_WP = X_WB * Eigen::Vector3d(0, 0, box.getHalfExtentsWithMargin().z());
+  const ContactBody& hull_body = plane_is_a ? body_b : body_a;
+  // Each convex hull of the collider (a lone hull, or a compound's: one MuJoCo geom each).
+  const btCollisionShape& shape = *hull.getCollisionShape();
+  const Eigen::Isometry3d X_WC = to_eigen(hull.getWorldTransform());
+  const int parts =
+      shape.isCompound() ? static_cast<const btCompoundShape&>(shape).getNumChildShapes() : 1;
+  for (int part = 0; part < parts; ++part) {
+    const btCollisionShape* child =
+        shape.isCompound() ? static_cast<const btCompoundShape&>(shape).getChildShape(part)
+                           : &shape;
+    if (child->getShapeType() != CONVEX_HULL_SHAPE_PROXYTYPE) continue;
+    const Eigen::Isometry3d X_WH =
+        shape.isCompound()
+            ? X_WC * to_eigen(static_cast<const btCompoundShape&>(shape).getChildTransform(part))
+            : X_WC;
+    const int part_index = shape.isCompound() ? part : -1;
+    const ContactGeom& hull_geom = hull_body.geom_of_part(part_index);
+    // The hull's vertices (its shape's own, without Bullet's margin).
+    const auto& hull_shape = static_cast<const btConvexHullShape&>(*child);
+    scratch_vertices_.clear();
+    for (int i = 0; i < hull_shape.getNumPoints(); ++i)
+      scratch_vertices_.push_back(to_eigen(hull_shape.getUnscaledPoints()[i]));
+    const double margin = std::max(plane_geom.material.margin_m, hull_geom.material.margin_m);
+    const ContactPairParameters pair =
+        mix_contact_materials(plane_is_a ? plane_geom.material : hull_geom.material,
+                              plane_is_a ? hull_geom.material : plane_geom.material);
+    for (const PlaneMeshPoint& p : plane_mesh_points(scratch_vertices_, X_WH, p_WP, n_W, margin)) {
+      // MuJoCo's contact point: the vertex moved half its distance towards the plane; the
+      // normal from B into A.
+      btManifoldPoint point;
+      const Eigen::Vector3d p_WP_contact = p.p_WV - 0.5 * p.distance_m * n_W;
+      point.m_positionWorldOnA = to_bullet(p_WP_contact);
+      point.m_positionWorldOnB = to_bullet(p_WP_contact);
+      point.m_normalWorldOnB = to_bullet(Eigen::Vector3d(plane_is_a ? -n_W : n_W));
+      point.m_distance1 = p.distance_m;
+      point.m_index0 = plane_is_a ? -1 : part_index;
+      point.m_index1 = plane_is_a ? part_index : -1;
+      // The warm start's key: the point in A's frame (the hull's vertex, or its spot on the
+      // plane).
+      point.m_localPointA =
+          to_bullet(Eigen::Vector3d(plane_is_a ? Eigen::Vector3d(X_WB.inverse() * p_WP_contact)
+                                               : Eigen::Vector3d(X_WC.inverse() * p.p_WV)));
+      add_contact(object_a, object_b, a, b, pair,
+                  plane_geom.inverse_weight + hull_geom.inverse_weight, p.distance_m - margin,
+                  point, info);
+    }
+  }
+}
 
 void MujocoContactSolver::add_contact(const btCollisionObject* object_a,
                                       const btCollisionObject* object_b, const RowSide& a,

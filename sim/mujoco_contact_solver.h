@@ -20,6 +20,7 @@
 
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 
+#include <Eigen/Geometry>
 #include <unordered_map>
 #include <vector>
 
@@ -50,7 +51,26 @@ struct ContactGeom {
   // A MuJoCo box. MuJoCo 2.2's box-box collider (mjc_BoxBox) reports half the penetration of a
   // face contact as its distance; two boxes' contacts are given the same.
   bool box = false;
+  // A MuJoCo plane (the floor; here the top face of a fixed box). Its contacts with a convex mesh
+  // (a Bullet convex hull) are MuJoCo's plane-mesh ones (mjc_PlaneConvex), not Bullet's: the
+  // vertex deepest below the plane, then up to two more of the vertices within the margin that
+  // lie at least 0.3 x the mesh's bounding radius from the first (MuJoCo's maxplanemesh = 3 and
+  // tolplanemesh; in vertex order, as MuJoCo searches a mesh without its vertex graph).
+  bool plane = false;
 };
+
+// MuJoCo's plane-mesh contact points of `hull` (vertices in the frame X_WH) against the plane
+// through p_WP with unit normal n_W (pointing out of the plane's solid), for the pair's margin:
+// each point's vertex (world) and its distance to the plane (MuJoCo's con->dist). At most 3.
+struct PlaneMeshPoint {
+  Eigen::Vector3d p_WV;     // the vertex
+  Eigen::Vector3d p_HV;     // the vertex in the hull's frame
+  double distance_m = 0.0;  // n . (p_WV - p_WP), below the margin
+};
+std::vector<PlaneMeshPoint> plane_mesh_points(const std::vector<Eigen::Vector3d>& p_HV,
+                                              const Eigen::Isometry3d& X_WH,
+                                              const Eigen::Vector3d& p_WP,
+                                              const Eigen::Vector3d& n_W, double margin_m);
 
 // A collider that takes part in MuJoCo's contacts: one geom, or one per child shape of a
 // compound (a body merged from several links, such as a gripper with welded fingers, keeps each
@@ -165,6 +185,11 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
 
   // The side of a row for a collision object.
   RowSide row_side(btCollisionObject& object, const btContactSolverInfo& info);
+  // Adds MuJoCo's plane-mesh contacts (plane_mesh_points) of a convex hull on a plane, one of A
+  // and B each.
+  void add_plane_mesh_contacts(btCollisionObject* object_a, btCollisionObject* object_b,
+                               const ContactBody& body_a, const ContactBody& body_b,
+                               const RowSide& a, const RowSide& b, const btContactSolverInfo& info);
   // Adds the rows of one MuJoCo contact between A and B (normal from B into A) with MuJoCo's
   // distance less margin r; warm-starts them from the previous substep's matching contact.
   void add_contact(const btCollisionObject* object_a, const btCollisionObject* object_b,
@@ -196,7 +221,8 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
 
   std::unordered_map<const btCollisionObject*, ContactBody> contact_bodies_;
   std::vector<MujocoJointInertia*> joint_inertias_;
-  std::vector<btScalar> scratch_delta_;  // a row side's M^-1 J^T before its correction
+  std::vector<btScalar> scratch_delta_;            // a row side's M^-1 J^T before its correction
+  std::vector<Eigen::Vector3d> scratch_vertices_;  // a hull's vertices (plane-mesh contacts)
   // Start-of-substep joint velocities per multibody (6 base + dofs).
   std::unordered_map<const btMultiBody*, std::vector<double>> start_velocities_;
   std::vector<btPersistentManifold*> bullet_manifolds_;  // scratch: the manifolds Bullet solves

@@ -115,7 +115,8 @@ void PhysicsWorld::step(int substeps) {
 
 BodyHandle PhysicsWorld::add_rigid_body(std::unique_ptr<btCollisionShape> shape,
                                         const Eigen::Isometry3d& X_WB, double mass_kg,
-                                        const SurfaceProperties& surface, bool mujoco_box) {
+                                        const SurfaceProperties& surface, bool mujoco_box,
+                                        bool mujoco_plane) {
   btCollisionShape* owned = own_shape(std::move(shape));
   // Bullet's solid-shape inertia (for boxes and cylinders MuJoCo's; the margin is not counted).
   btVector3 inertia(0, 0, 0);
@@ -128,8 +129,9 @@ BodyHandle PhysicsWorld::add_rigid_body(std::unique_ptr<btCollisionShape> shape,
   apply_surface(*body, surface);
   if (surface.mujoco_contact)
     parts_->solver.set_contact_body(
-        body.get(),
-        ContactBody{{*surface.mujoco_contact, mass_kg > 0 ? 1.0 / mass_kg : 0.0, mujoco_box}, {}});
+        body.get(), ContactBody{{*surface.mujoco_contact, mass_kg > 0 ? 1.0 / mass_kg : 0.0,
+                                 mujoco_box, mujoco_plane},
+                                {}});
   if (mass_kg > 0) body->setActivationState(DISABLE_DEACTIVATION);
   parts_->world.addRigidBody(body.get());
   parts_->bodies.push_back(std::move(body));
@@ -157,7 +159,7 @@ BodyHandle PhysicsWorld::add_fixed_box(const Eigen::Vector3d& p_WB,
   box->setMargin(0.0);
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.translation() = p_WB;
-  return add_rigid_body(std::move(box), X_WB, 0.0, surface, mujoco_box);
+  return add_rigid_body(std::move(box), X_WB, 0.0, surface, mujoco_box, !mujoco_box);
 }
 
 BodyHandle PhysicsWorld::add_free_box(const Eigen::Isometry3d& X_WB,

@@ -144,12 +144,15 @@ class PhysicsWorld {
   void remove_substep_listener(SubstepListener* listener);
 
  private:
-  // A static box; `mujoco_box`: a box for MuJoCo's contacts (ContactGeom::box), else a plane.
+  // A static box; `mujoco_box`: a box for MuJoCo's contacts (ContactGeom::box), else a plane (its
+  // top face, ContactGeom::plane).
   BodyHandle add_fixed_box(const Eigen::Vector3d& p_WB, const Eigen::Vector3d& half_extents_m,
                            const SurfaceProperties& surface, bool mujoco_box);
-  // `mujoco_box`: the body is a box for MuJoCo's contacts (ContactGeom::box).
+  // `mujoco_box`, `mujoco_plane`: the body is a box, or a plane, for MuJoCo's contacts
+  // (ContactGeom::box, ContactGeom::plane).
   BodyHandle add_rigid_body(std::unique_ptr<btCollisionShape> shape, const Eigen::Isometry3d& X_WB,
-                            double mass_kg, const SurfaceProperties& surface, bool mujoco_box);
+                            double mass_kg, const SurfaceProperties& surface, bool mujoco_box,
+                            bool mujoco_plane = false);
 
   WorldSettings settings_;
   std::unique_ptr<BulletWorldParts> parts_;

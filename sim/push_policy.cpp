@@ -311,11 +311,12 @@ PushPolicy::Params slide_push_params() {
   p.safe_height_m = 0.05;  // the puck is 4 cm tall
   p.done_radius_m = 0.03;
   p.resume_radius_m = 0.045;
-  p.coast_deceleration_m_s2 = 0.981;  // mu g with friction 0.1 (with MuJoCo's soft contacts the
-                                      // tuned 0.95 is no better: 56 % against 58.5 % over 200)
-  p.creep_distance_m = 0.04;          // a slid puck creeps on by a few cm/s to the episode's end
-  p.kick_factor = 1.2;                // the accelerating fingers kick the puck ahead
-  p.align_tolerance_m = 0.003;        // a round puck pushed off-centre veers away
+  // mu g with friction 0.1 is 0.981; 1.0 did best with the exact arm and MuJoCo's soft contacts
+  // (seeds 0-399: 62.0 % against 60.5 % with 0.981; 0.99 and 1.01: 59 and 58 % over 0-199).
+  p.coast_deceleration_m_s2 = 1.0;
+  p.creep_distance_m = 0.04;    // a slid puck creeps on by a few cm/s to the episode's end
+  p.kick_factor = 1.2;          // the accelerating fingers kick the puck ahead
+  p.align_tolerance_m = 0.003;  // a round puck pushed off-centre veers away
   p.lateral_limit_m = 0.012;
   return p;
 }

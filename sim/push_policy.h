@@ -108,8 +108,8 @@ class PushPolicy : public ScriptedPolicy {
 };
 
 // The parameters of the pusher for FetchSlide: a puck, released to coast on the low-friction
-// table (tuned on this simulator: about 60 % final-step success over seeds 0..299; goals that
-// need a launch faster than about 0.9 m/s are out of the arm's reach).
+// table (tuned on this simulator: about 60 % final-step success: 60.5 % over seeds 0..199, 63.5 %
+// over 200..399; goals that need a launch faster than about 0.9 m/s are out of the arm's reach).
 PushPolicy::Params slide_push_params();
 
 }  // namespace nsr::sim

@@ -885,9 +885,9 @@ TEST(FetchEnvSetup, InitialGripperPositions) {
               << " mm\n"
               << std::defaultfloat << std::setprecision(6);
     // The benchmark's own straight setup pull. Reach and PickAndPlace end in free space 0.1 mm
-    // from MuJoCo's; Push and Slide land on the table on the way and slide on, ending 0.6 and
-    // 1.07 mm from it (the base's floor contacts: 2 here, MuJoCo's 3; docs/physics.md).
-    const double tolerance = task == "FetchSlide" ? 0.0012 : 0.001;
+    // from MuJoCo's; Push and Slide land on the table on the way and slide on, ending 0.4 and
+    // 0.6 mm from it (docs/physics.md).
+    const double tolerance = 0.001;
     EXPECT_LT(diff.norm(), tolerance) << task;
     EXPECT_NEAR((env->reset(std::uint64_t{0}).observation.head<3>() - p).norm(), 0, 1e-9) << task;
   }

@@ -78,6 +78,46 @@ SetupContacts contacts_of(FetchEnv& env) {
   return out;
 }
 
+// MuJoCo's plane-mesh contacts (mjc_PlaneConvex): the deepest vertex, then up to two more
+// within the margin and at least 0.3 x the bounding radius from the first.
+TEST(MujocoContacts, PlaneMeshPointsAreMujocos) {
+  // A 0.2 m cube's 8 corners (bounding radius 0.173 m), resting on the plane z = 0.
+  std::vector<Eigen::Vector3d> corners;
+  for (int i = 0; i < 8; ++i)
+    corners.emplace_back(i & 1 ? 0.1 : -0.1, i & 2 ? 0.1 : -0.1, i & 4 ? 0.1 : -0.1);
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+  X_WH.translation() = Eigen::Vector3d(0.5, 0.2, 0.1 - 0.0004);  // 0.4 mm into the plane
+  const Eigen::Vector3d p_WP(0, 0, 0), n_W(0, 0, 1);
+  std::vector<PlaneMeshPoint> points = plane_mesh_points(corners, X_WH, p_WP, n_W, 0.001);
+  ASSERT_EQ(points.size(), 3u);  // of the 4 bottom corners, MuJoCo's maxplanemesh
+  for (const PlaneMeshPoint& p : points) {
+    EXPECT_NEAR(p.distance_m, -0.0004, 1e-12);
+    EXPECT_NEAR(p.p_WV.z(), -0.0004, 1e-12);
+    EXPECT_NEAR(p.p_HV.z(), -0.1, 1e-12);
+  }
+  // Lifted 0.5 mm above the plane: within the margin still; 1.5 mm: no contact.
+  X_WH.translation().z() = 0.1 + 0.0005;
+  EXPECT_EQ(plane_mesh_points(corners, X_WH, p_WP, n_W, 0.001).size(), 3u);
+  X_WH.translation().z() = 0.1 + 0.0015;
+  EXPECT_TRUE(plane_mesh_points(corners, X_WH, p_WP, n_W, 0.001).empty());
+  // Tilted about x by 0.1 rad: one edge's corners are lowest, the other bottom corners 2 cm up.
+  X_WH.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  X_WH.translation().z() = 0.1 * (std::sin(0.1) + std::cos(0.1)) - 0.0002;
+  points = plane_mesh_points(corners, X_WH, p_WP, n_W, 0.001);
+  const double lowest = (X_WH * Eigen::Vector3d(0.1, -0.1, -0.1)).z();
+  EXPECT_NEAR(lowest, -0.0002, 1e-12);
+  ASSERT_EQ(points.size(), 2u);  // the two corners of the lowest edge, 0.2 m apart
+  EXPECT_NEAR(points[0].distance_m, lowest, 1e-12);
+  EXPECT_NEAR(points[1].distance_m, lowest, 1e-12);
+  // Two vertices closer than 0.3 x the radius to the deepest are not added.
+  std::vector<Eigen::Vector3d> close = {{0, 0, -0.1}, {0.01, 0, -0.1}, {0.2, 0, -0.1}, {0, 0, 0.1}};
+  X_WH = Eigen::Isometry3d::Identity();
+  X_WH.translation().z() = 0.1;
+  points = plane_mesh_points(close, X_WH, p_WP, n_W, 0.001);
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_NEAR(points[1].p_HV.x(), 0.2, 1e-12);
+}
+
 TEST(MujocoContacts, PushSetupPressesTheFingersIntoTheTableAsMujoco) {
   std::unique_ptr<FetchEnv> env = make_fetch_env("FetchPush");
   const SetupContacts c = contacts_of(*env);
@@ -87,11 +127,11 @@ TEST(MujocoContacts, PushSetupPressesTheFingersIntoTheTableAsMujoco) {
             << c.cube_r_max << " (MuJoCo -0.00015); grip z " << env->initial_gripper_position().z()
             << " (MuJoCo 0.413618)\n";
   // MuJoCo: 8 finger-table contacts at distance -0.00243 .. -0.00245 (r = -0.00345 with the
-  // margin), 4 box-table at -0.00015; 3 base-floor contacts (its mesh-plane collision makes at
-  // most 3), here 2 (Bullet's manifold of this project's base mesh).
+  // margin), 4 box-table at -0.00015, and 3 base-floor contacts (its plane-mesh collision makes
+  // at most 3, as plane_mesh_points does here).
   EXPECT_EQ(c.finger_table, 8);
   EXPECT_EQ(c.cube_table, 4);
-  EXPECT_EQ(c.other, 2);
+  EXPECT_EQ(c.other, 3);
   EXPECT_NEAR(c.finger_r_min, -0.00345, 0.0005);
   EXPECT_NEAR(c.finger_r_max, -0.00345, 0.0005);
   EXPECT_NEAR(c.cube_r_min, -0.00015, 0.00005);

@@ -152,11 +152,12 @@ TEST(MujocoJointInertia, RejectsBadJoints) {
 TEST(MujocoJointInertia, ExactJointsGiveMujocosSetups) {
   // initial_gripper_xpos of MuJoCo 2.2.2 (reference-numbers.md 3.1). With the armature as link
   // inertia and the rotation-vector weld the Push and Slide setups end 5.0 and 6.1 mm from it.
-  // The exact model, measured: Push 0.58, Slide 1.01, Reach and PickAndPlace 0.10 mm. Without
+  // The exact model, measured: Push 0.43, Slide 0.58, Reach and PickAndPlace 0.10 mm. Without
   // the base's slides (a fixed base) Push and Slide ended 3.1 and 2.9 mm off: MuJoCo's solver
   // finds the weld's forces with the base free as far as its floor contacts let it, which also
   // MuJoCo with a fixed base does not (fetch_mj with the slides' armature at 1e12: Push
-  // 1.351298, here with a fixed base 1.351275).
+  // 1.351298, here with a fixed base 1.351275); with Bullet's 2 base-floor contacts instead of
+  // MuJoCo's 3 plane-mesh ones, 0.62 and 1.07 mm.
   const std::vector<std::pair<std::string, Eigen::Vector3d>> cases = {
       {"FetchPush", {1.348206, 0.748949, 0.413618}},
       {"FetchSlide", {0.996120, 0.748906, 0.412666}},
@@ -168,7 +169,7 @@ TEST(MujocoJointInertia, ExactJointsGiveMujocosSetups) {
     FetchEnv env(config);
     const double error = (env.initial_gripper_position() - reference).norm();
     std::cout << task << " exact setup: " << 1000 * error << " mm from MuJoCo's\n";
-    EXPECT_LT(error, task == "FetchPush" || task == "FetchSlide" ? 0.0012 : 0.0003) << task;
+    EXPECT_LT(error, task == "FetchPush" || task == "FetchSlide" ? 0.0008 : 0.0003) << task;
   }
 }
 

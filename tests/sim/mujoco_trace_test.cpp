@@ -213,22 +213,22 @@ const std::vector<TraceCase> kTraces = {
     {"reach_demo",
      "FetchReach",
      {0.001, 0.002, 0.015},
-     "free space: 0.44 mm on average, 0.48 mm at worst"},
+     "free space: 0.45 mm on average, 0.49 mm at worst"},
     {"push_demo",
      "FetchPush",
      {0.001, 0.0015, 0.003},
-     "0.62 mm mean, 0.72 mm at worst, block 1.3 mm: the setup leaves the grip 0.6 mm from "
-     "MuJoCo's (the base's 2 floor contacts against MuJoCo's 3)"},
+     "0.49 mm mean, 0.62 mm at worst, block 1.3 mm: the setup leaves the grip 0.4 mm from "
+     "MuJoCo's"},
     {"slide_demo_b",
      "FetchSlide",
-     {0.005, 0.015, 0.09},
-     "1.7 mm mean, 5.5 mm at worst; the puck ends 82 mm off: the fingers' kick at the launch "
+     {0.005, 0.015, 0.022},
+     "1.2 mm mean, 3.6 mm at worst; the puck ends 18 mm off: the fingers' kick at the launch "
      "decides it (MuJoCo's own model variants put it 5-69 mm from MuJoCo's, docs/physics.md)"},
     {"reach_random_301",
      "FetchReach",
      {0.005, 0.015, 0.015},
      "uniform random actions, fingers on and off the table, shoulder_lift past its limit as far "
-     "as MuJoCo's soft limit lets it: 1.4 mm mean, 3.3 mm at worst (10.4 and 18.3 mm with rigid "
+     "as MuJoCo's soft limit lets it: 1.3 mm mean, 3.2 mm at worst (10.4 and 18.3 mm with rigid "
      "contacts and hard limits)"},
     {"push_random_302",
      "FetchPush",
@@ -237,7 +237,7 @@ const std::vector<TraceCase> kTraces = {
     {"pick_random_303",
      "FetchPickAndPlace",
      {0.005, 0.015, 0.015},
-     "3.0 mm mean, 6.6 mm at worst, at the edge of the workspace: shoulder_lift past its limit as "
+     "2.9 mm mean, 6.4 mm at worst, at the edge of the workspace: shoulder_lift past its limit as "
      "far as MuJoCo's soft limit lets it (12.3 and 22.7 mm with a hard limit)"},
 };
 
