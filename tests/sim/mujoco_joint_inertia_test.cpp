@@ -152,7 +152,7 @@ TEST(MujocoJointInertia, RejectsBadJoints) {
 TEST(MujocoJointInertia, ExactJointsGiveMujocosSetups) {
   // initial_gripper_xpos of MuJoCo 2.2.2 (reference-numbers.md 3.1). With the armature as link
   // inertia and the rotation-vector weld the Push and Slide setups end 5.0 and 6.1 mm from it.
-  // The exact model, measured: Push 0.43, Slide 0.58, Reach and PickAndPlace 0.10 mm. Without
+  // The exact model, measured: Push 0.47, Slide 0.63, Reach and PickAndPlace 0.10 mm. Without
   // the base's slides (a fixed base) Push and Slide ended 3.1 and 2.9 mm off: MuJoCo's solver
   // finds the weld's forces with the base free as far as its floor contacts let it, which also
   // MuJoCo with a fixed base does not (fetch_mj with the slides' armature at 1e12: Push
