@@ -1,6 +1,7 @@
 #include "experiments/run_folder.h"
 
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <array>
 #include <chrono>
@@ -144,16 +145,13 @@ void RunFolder::create(const ExperimentConfig& config, const GitState& git, int 
 }
 
 std::string RunFolder::recorded_simulator() const {
-  std::ifstream file(metadata_file());
-  const std::string key = "simulator: ";
-  for (std::string line; std::getline(file, line);) {
-    if (line.rfind(key, 0) != 0) continue;
-    std::string value = line.substr(key.size());
-    if (value.size() >= 2 && value.front() == '"' && value.back() == '"')
-      value = value.substr(1, value.size() - 2);
-    return value;
+  if (!std::filesystem::exists(metadata_file())) return "";
+  try {
+    const YAML::Node simulator = YAML::LoadFile(metadata_file().string())["simulator"];
+    return simulator && simulator.IsScalar() ? simulator.as<std::string>() : "";
+  } catch (const YAML::Exception&) {
+    return "";  // unreadable metadata: no fingerprint known
   }
-  return "";
 }
 
 ExperimentConfig RunFolder::load_config() const {

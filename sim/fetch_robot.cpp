@@ -54,10 +54,11 @@ constexpr double kBenchmarkBaseSlideDamping = 1e11;
 // only). They differ from this model's own where MuJoCo's finger armature of 100 holds the
 // fingers (shoulder_pan 0.0737 against 0.150 here, shoulder_lift 0.340 against 0.278).
 const std::map<std::string, double> kBenchmarkDofInverseWeights = {
-    {"shoulder_pan_joint", 0.073664},  {"shoulder_lift_joint", 0.340356},
-    {"upperarm_roll_joint", 0.856392}, {"elbow_flex_joint", 0.682978},
-    {"forearm_roll_joint", 0.344623},  {"wrist_flex_joint", 0.809460},
-    {"wrist_roll_joint", 0.862378},    {"torso_lift_joint", 0.055460}};
+    {"shoulder_pan_joint", 0.073664},
+    {"shoulder_lift_joint", 0.340356},
+    {"elbow_flex_joint", 0.682978},
+    {"wrist_flex_joint", 0.809460},
+    {"torso_lift_joint", 0.055460}};
 constexpr std::array<const char*, 3> kBaseSlideJointNames = {"base_slide_x", "base_slide_y",
                                                              "base_slide_z"};
 // MuJoCo's invweight0 of the benchmark's fingers (1/kg, measured with MuJoCo 2.2.2 on the
@@ -147,10 +148,21 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
   if (!options_.block_gripper)
     finger_joint_indices_ = {model_->joint_index("r_gripper_finger_joint"),
                              model_->joint_index("l_gripper_finger_joint")};
+  // The exact model's joints of the robot's body: the MJCF's torso (starting at
+  // torso_position_m) and the base's slides, with their armature.
+  struct BodyJoint {
+    int joint = -1;
+    double armature = 0.0;
+  };
+  std::vector<BodyJoint> body_joints;
+  int torso_joint = -1;
   if (options_.exact_mujoco_joints) {
-    torso_joint_index_ = model_->joint_index("torso_lift_joint");
-    model_->set_joint_position(torso_joint_index_, options_.torso_position_m);
+    torso_joint = model_->joint_index("torso_lift_joint");
+    model_->set_joint_position(torso_joint, options_.torso_position_m);
     model_->update_kinematics();
+    body_joints.push_back({torso_joint, kTorsoArmature});
+    for (const char* name : kBaseSlideJointNames)
+      body_joints.push_back({model_->joint_index(name), 0.0});
   }
   gripper_frame_ = model_->frame_index("gripper_link");
   grip_frame_ = model_->frame_index("grip");
@@ -166,19 +178,11 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
       drive.stiffness = kForearmRollStiffness;
     arm.push_back(drive);
   }
-  if (options_.exact_mujoco_joints)
-    for (const char* name : kBaseSlideJointNames) {
-      JointDrive slide;
-      slide.joint = model_->joint_index(name);
-      slide.damping = model_->joints()[slide.joint].damping;
-      arm.push_back(slide);
-      base_slide_joint_indices_.push_back(slide.joint);
-    }
-  if (torso_joint_index_ >= 0) {
-    JointDrive torso;
-    torso.joint = torso_joint_index_;
-    torso.damping = model_->joints()[torso_joint_index_].damping;
-    arm.push_back(torso);
+  for (const BodyJoint& body_joint : body_joints) {
+    JointDrive drive;
+    drive.joint = body_joint.joint;
+    drive.damping = model_->joints()[body_joint.joint].damping;
+    arm.push_back(drive);
   }
   arm_damping_ = std::make_unique<JointDampingForces>(*model_, arm);
   if (options_.exact_mujoco_joints) {
@@ -190,11 +194,9 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
                         info.name == "forearm_roll_joint" ? kForearmRollArmature : kArmArmature,
                         info.damping});
     }
-    const JointInfo& torso = model_->joints()[torso_joint_index_];
-    joints.push_back({torso.velocity_index, kTorsoArmature, torso.damping});
-    for (int slide : base_slide_joint_indices_) {
-      const JointInfo& info = model_->joints()[slide];
-      joints.push_back({info.velocity_index, 0.0, info.damping});
+    for (const BodyJoint& body_joint : body_joints) {
+      const JointInfo& info = model_->joints()[body_joint.joint];
+      joints.push_back({info.velocity_index, body_joint.armature, info.damping});
     }
     // The fingers keep their approximation (no armature; the servo row takes their damping): with
     // MuJoCo's armature of 100 here their squeeze on a grasped cube fell from MuJoCo's 166 N to
@@ -232,7 +234,7 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
   std::vector<int> limited;
   for (int joint : arm_joint_indices_)
     if (model_->joints()[joint].has_limits) limited.push_back(joint);
-  if (torso_joint_index_ >= 0) limited.push_back(torso_joint_index_);
+  if (torso_joint >= 0) limited.push_back(torso_joint);
   std::vector<double> limit_inverse_weights;
   if (options_.exact_mujoco_joints)
     for (int joint : limited)

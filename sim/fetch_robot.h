@@ -147,8 +147,6 @@ class FetchRobot {
   std::unique_ptr<JointSpringDamperConstraint> finger_drive_;
   std::array<int, 7> arm_joint_indices_{};           // indices into model_->joints()
   std::array<int, 2> finger_joint_indices_{-1, -1};  // (r, l); -1 when blocked
-  std::vector<int> base_slide_joint_indices_;        // exact joints only
-  int torso_joint_index_ = -1;                       // torso_lift_joint (exact joints only)
   int gripper_frame_ = -1;                           // frame index of gripper_link
   int grip_frame_ = -1;                              // frame index of grip
 };

@@ -44,14 +44,13 @@ MujocoContactDistance mujoco_contact_distance(double bullet_distance, const Cont
   return result;
 }
 
-std::vector<PlaneMeshPoint> plane_mesh_points(const std::vector<Eigen::Vector3d>& p_HV,
-                                              const Eigen::Isometry3d& X_WH,
-                                              const Eigen::Vector3d& p_WP,
-                                              const Eigen::Vector3d& n_W, double margin_m) {
-  constexpr int kMaxPlaneMesh = 3;             // MuJoCo 2.2.2's maxplanemesh
+void plane_mesh_points(const std::vector<Eigen::Vector3d>& p_HV, const Eigen::Isometry3d& X_WH,
+                       const Eigen::Vector3d& p_WP, const Eigen::Vector3d& n_W, double margin_m,
+                       std::vector<PlaneMeshPoint>& points) {
+  constexpr std::size_t kMaxPlaneMesh = 3;     // MuJoCo 2.2.2's maxplanemesh
   constexpr double kTolerancePlaneMesh = 0.3;  // and tolplanemesh (x the bounding radius)
-  std::vector<PlaneMeshPoint> points;
-  if (p_HV.empty()) return points;
+  points.clear();
+  if (p_HV.empty()) return;
   // The support point along -n, and the mesh's bounding radius about its frame's origin.
   int deepest = 0;
   double deepest_distance = std::numeric_limits<double>::infinity();
@@ -64,7 +63,7 @@ std::vector<PlaneMeshPoint> plane_mesh_points(const std::vector<Eigen::Vector3d>
     }
     radius = std::max(radius, p_HV[i].norm());
   }
-  if (deepest_distance > margin_m) return points;
+  if (deepest_distance > margin_m) return;
   points.push_back({X_WH * p_HV[deepest], p_HV[deepest], deepest_distance});
   for (std::size_t i = 0; i < p_HV.size() && points.size() < kMaxPlaneMesh; ++i) {
     if (static_cast<int>(i) == deepest) continue;
@@ -74,7 +73,6 @@ std::vector<PlaneMeshPoint> plane_mesh_points(const std::vector<Eigen::Vector3d>
     if ((p_WV - points.front().p_WV).norm() < kTolerancePlaneMesh * radius) continue;
     points.push_back({p_WV, p_HV[i], distance});
   }
-  return points;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -290,7 +288,8 @@ void MujocoContactSolver::add_plane_mesh_contacts(btCollisionObject* object_a,
     const ContactPairParameters pair =
         mix_contact_materials(plane_is_a ? plane_geom.material : hull_geom.material,
                               plane_is_a ? hull_geom.material : plane_geom.material);
-    for (const PlaneMeshPoint& p : plane_mesh_points(scratch_vertices_, X_WH, p_WP, n_W, margin)) {
+    plane_mesh_points(scratch_vertices_, X_WH, p_WP, n_W, margin, scratch_plane_points_);
+    for (const PlaneMeshPoint& p : scratch_plane_points_) {
       // MuJoCo's contact point: the vertex moved half its distance towards the plane; the
       // normal from B into A.
       btManifoldPoint point;
@@ -426,13 +425,9 @@ MujocoContactSolver::SideTerms MujocoContactSolver::fill_side(btMultiBodySolverC
     btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
     multibody->fillConstraintJacobianMultiDof(side.link, p_WC, angular, linear, jacobian,
                                               m_data.scratch_r, m_data.scratch_v, m_data.scratch_m);
-    // M^-1 J^T, with MuJoCo's armature where it applies (directly for a row on those joints only).
-    const MujocoJointInertia* inertia = active_joint_inertia(multibody);
-    if (inertia == nullptr || !inertia->solve_on_joints(jacobian, delta)) {
-      multibody->calcAccelerationDeltasMultiDof(jacobian, delta, m_data.scratch_r,
-                                                m_data.scratch_v);
-      if (inertia) inertia->correct(delta);
-    }
+    // M^-1 J^T, with MuJoCo's armature where it applies.
+    MujocoJointInertia::row_response(*multibody, active_joint_inertia(multibody), jacobian, delta,
+                                     m_data.scratch_r, m_data.scratch_v);
     const btScalar* qdot = multibody->getVelocityVector();
     const auto start = start_velocities_.find(multibody);
     const bool have_start =

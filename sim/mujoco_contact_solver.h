@@ -59,18 +59,18 @@ struct ContactGeom {
   bool plane = false;
 };
 
-// MuJoCo's plane-mesh contact points of `hull` (vertices in the frame X_WH) against the plane
-// through p_WP with unit normal n_W (pointing out of the plane's solid), for the pair's margin:
-// each point's vertex (world) and its distance to the plane (MuJoCo's con->dist). At most 3.
+// MuJoCo's plane-mesh contact points of a hull (vertices p_HV in the frame X_WH) against the plane
+// through p_WP with unit normal n_W (pointing out of the plane's solid), for the pair's margin,
+// written to `points` (cleared first; at most 3): each point's vertex and its distance to the
+// plane (MuJoCo's con->dist).
 struct PlaneMeshPoint {
   Eigen::Vector3d p_WV;     // the vertex
   Eigen::Vector3d p_HV;     // the vertex in the hull's frame
   double distance_m = 0.0;  // n . (p_WV - p_WP), below the margin
 };
-std::vector<PlaneMeshPoint> plane_mesh_points(const std::vector<Eigen::Vector3d>& p_HV,
-                                              const Eigen::Isometry3d& X_WH,
-                                              const Eigen::Vector3d& p_WP,
-                                              const Eigen::Vector3d& n_W, double margin_m);
+void plane_mesh_points(const std::vector<Eigen::Vector3d>& p_HV, const Eigen::Isometry3d& X_WH,
+                       const Eigen::Vector3d& p_WP, const Eigen::Vector3d& n_W, double margin_m,
+                       std::vector<PlaneMeshPoint>& points);
 
 // A collider that takes part in MuJoCo's contacts: one geom, or one per child shape of a
 // compound (a body merged from several links, such as a gripper with welded fingers, keeps each
@@ -221,8 +221,9 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
 
   std::unordered_map<const btCollisionObject*, ContactBody> contact_bodies_;
   std::vector<MujocoJointInertia*> joint_inertias_;
-  std::vector<btScalar> scratch_delta_;            // a row side's M^-1 J^T before its correction
-  std::vector<Eigen::Vector3d> scratch_vertices_;  // a hull's vertices (plane-mesh contacts)
+  std::vector<btScalar> scratch_delta_;               // a row side's M^-1 J^T before its correction
+  std::vector<Eigen::Vector3d> scratch_vertices_;     // a hull's vertices (plane-mesh contacts)
+  std::vector<PlaneMeshPoint> scratch_plane_points_;  // and its plane-mesh points
   // Start-of-substep joint velocities per multibody (6 base + dofs).
   std::unordered_map<const btMultiBody*, std::vector<double>> start_velocities_;
   std::vector<btPersistentManifold*> bullet_manifolds_;  // scratch: the manifolds Bullet solves

@@ -100,6 +100,15 @@ bool MujocoJointInertia::solve_on_joints(const btScalar* jacobian, btScalar* del
   return true;
 }
 
+void MujocoJointInertia::row_response(btMultiBody& multibody, const MujocoJointInertia* inertia,
+                                      const btScalar* jacobian, btScalar* delta,
+                                      btAlignedObjectArray<btScalar>& scratch_r,
+                                      btAlignedObjectArray<btVector3>& scratch_v) {
+  if (inertia != nullptr && inertia->solve_on_joints(jacobian, delta)) return;
+  multibody.calcAccelerationDeltasMultiDof(jacobian, delta, scratch_r, scratch_v);
+  if (inertia != nullptr) inertia->correct(delta);
+}
+
 void MujocoJointInertia::end_solve(const std::vector<double>& v_start) {
   const int k = static_cast<int>(joints_.size());
   // dv = v_free + the solver's impulses - v_start, then dv -> dv - H (I + B S)^-1 B E^T dv.

@@ -57,6 +57,13 @@ class MujocoJointInertia {
   // that only these joints move, as the base on its slides); returns false, writing nothing,
   // for any other row.
   bool solve_on_joints(const btScalar* jacobian, btScalar* delta) const;
+  // A solver row's M^-1 J^T (6 + dofs) for `multibody`: Bullet's, or through `inertia` (MuJoCo's
+  // (M + A)^-1 J^T, directly for a row on its joints) when it is not nullptr. The scratch arrays
+  // are Bullet's solver's.
+  static void row_response(btMultiBody& multibody, const MujocoJointInertia* inertia,
+                           const btScalar* jacobian, btScalar* delta,
+                           btAlignedObjectArray<btScalar>& scratch_r,
+                           btAlignedObjectArray<btVector3>& scratch_v);
   // At the solver's finish (before Bullet adds the solver's velocity change): the substep's
   // velocity change through MuJoCo's implicit damping.
   void end_solve(const std::vector<double>& v_start);

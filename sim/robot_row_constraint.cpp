@@ -9,7 +9,7 @@
 namespace nsr::sim {
 
 void RobotRowConstraint::begin_rows() {
-  rows_corrected_ = world_.contact_solver().active_joint_inertia(m_bodyA) != nullptr;
+  joint_inertia_ = world_.contact_solver().active_joint_inertia(m_bodyA);
 }
 
 double RobotRowConstraint::fill_robot_row(btMultiBodySolverConstraint& row,
@@ -42,11 +42,8 @@ double RobotRowConstraint::fill_robot_row(btMultiBodySolverConstraint& row,
   btScalar* jacobian_a = &data.m_jacobians[row.m_jacAindex];
   btScalar* delta_a = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
   for (int i = 0; i < ndof; ++i) jacobian_a[i] = jacobian[i];
-  const MujocoJointInertia* inertia = world_.contact_solver().active_joint_inertia(m_bodyA);
-  if (inertia == nullptr || !inertia->solve_on_joints(jacobian_a, delta_a)) {
-    body.calcAccelerationDeltasMultiDof(jacobian_a, delta_a, data.scratch_r, data.scratch_v);
-    if (inertia) inertia->correct(delta_a);
-  }
+  MujocoJointInertia::row_response(body, joint_inertia_, jacobian_a, delta_a, data.scratch_r,
+                                   data.scratch_v);
   const btVector3 zero(0, 0, 0);
   row.m_relpos1CrossNormal = zero;
   row.m_contactNormal1 = zero;

@@ -10,6 +10,8 @@
 
 namespace nsr::sim {
 
+class MujocoJointInertia;
+
 class RobotRowConstraint : public btMultiBodyConstraint {
  public:
   // The robot's island (Bullet's own choice, the fixed base's -1, would never be solved).
@@ -19,7 +21,7 @@ class RobotRowConstraint : public btMultiBodyConstraint {
 
   // Whether the rows of the last createConstraintRows already carry MuJoCo's joint inertia
   // (sim/mujoco_joint_inertia): the solver must not correct them again.
-  bool rows_corrected() const { return rows_corrected_; }
+  bool rows_corrected() const { return joint_inertia_ != nullptr; }
 
  protected:
   // `rows` rows on the robot, attached to Bullet link `link` (which only names the island).
@@ -40,7 +42,8 @@ class RobotRowConstraint : public btMultiBodyConstraint {
 
  private:
   PhysicsWorld& world_;
-  bool rows_corrected_ = false;  // a joint inertia is active for this substep's rows
+  // The robot's joint inertia active for this substep's rows (nullptr: none; Bullet's M^-1).
+  const MujocoJointInertia* joint_inertia_ = nullptr;
 };
 
 }  // namespace nsr::sim

@@ -88,7 +88,8 @@ TEST(MujocoContacts, PlaneMeshPointsAreMujocos) {
   Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
   X_WH.translation() = Eigen::Vector3d(0.5, 0.2, 0.1 - 0.0004);  // 0.4 mm into the plane
   const Eigen::Vector3d p_WP(0, 0, 0), n_W(0, 0, 1);
-  std::vector<PlaneMeshPoint> points = plane_mesh_points(corners, X_WH, p_WP, n_W, 0.001);
+  std::vector<PlaneMeshPoint> points;
+  plane_mesh_points(corners, X_WH, p_WP, n_W, 0.001, points);
   ASSERT_EQ(points.size(), 3u);  // of the 4 bottom corners, MuJoCo's maxplanemesh
   for (const PlaneMeshPoint& p : points) {
     EXPECT_NEAR(p.distance_m, -0.0004, 1e-12);
@@ -97,13 +98,15 @@ TEST(MujocoContacts, PlaneMeshPointsAreMujocos) {
   }
   // Lifted 0.5 mm above the plane: within the margin still; 1.5 mm: no contact.
   X_WH.translation().z() = 0.1 + 0.0005;
-  EXPECT_EQ(plane_mesh_points(corners, X_WH, p_WP, n_W, 0.001).size(), 3u);
+  plane_mesh_points(corners, X_WH, p_WP, n_W, 0.001, points);
+  EXPECT_EQ(points.size(), 3u);
   X_WH.translation().z() = 0.1 + 0.0015;
-  EXPECT_TRUE(plane_mesh_points(corners, X_WH, p_WP, n_W, 0.001).empty());
+  plane_mesh_points(corners, X_WH, p_WP, n_W, 0.001, points);
+  EXPECT_TRUE(points.empty());
   // Tilted about x by 0.1 rad: one edge's corners are lowest, the other bottom corners 2 cm up.
   X_WH.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()).toRotationMatrix();
   X_WH.translation().z() = 0.1 * (std::sin(0.1) + std::cos(0.1)) - 0.0002;
-  points = plane_mesh_points(corners, X_WH, p_WP, n_W, 0.001);
+  plane_mesh_points(corners, X_WH, p_WP, n_W, 0.001, points);
   const double lowest = (X_WH * Eigen::Vector3d(0.1, -0.1, -0.1)).z();
   EXPECT_NEAR(lowest, -0.0002, 1e-12);
   ASSERT_EQ(points.size(), 2u);  // the two corners of the lowest edge, 0.2 m apart
@@ -113,7 +116,7 @@ TEST(MujocoContacts, PlaneMeshPointsAreMujocos) {
   std::vector<Eigen::Vector3d> close = {{0, 0, -0.1}, {0.01, 0, -0.1}, {0.2, 0, -0.1}, {0, 0, 0.1}};
   X_WH = Eigen::Isometry3d::Identity();
   X_WH.translation().z() = 0.1;
-  points = plane_mesh_points(close, X_WH, p_WP, n_W, 0.001);
+  plane_mesh_points(close, X_WH, p_WP, n_W, 0.001, points);
   ASSERT_EQ(points.size(), 2u);
   EXPECT_NEAR(points[1].p_HV.x(), 0.2, 1e-12);
 }

@@ -33,6 +33,15 @@ Eigen::MatrixXd bullet_inverse_mass(btMultiBody& body) {
   return result;
 }
 
+// The seven arm joints of `model`, each with `armature` and `damping`.
+std::vector<MujocoJointInertia::Joint> arm_joints(const RobotModel& model, double armature,
+                                                  double damping) {
+  std::vector<MujocoJointInertia::Joint> joints;
+  for (const char* name : kFetchArmJointNames)
+    joints.push_back({model.joints()[model.joint_index(name)].velocity_index, armature, damping});
+  return joints;
+}
+
 TEST(MujocoJointInertia, CorrectionIsTheInverseOfMassPlusDiagonalArmature) {
   std::unique_ptr<FetchEnv> env = make_fetch_env("FetchPickAndPlace");
   env->step(Eigen::Vector4d(0.3, -0.2, 0.1, 0.5));  // a configuration that is not the start
@@ -40,11 +49,8 @@ TEST(MujocoJointInertia, CorrectionIsTheInverseOfMassPlusDiagonalArmature) {
   btMultiBody& body = model.multibody();
   const int size = 6 + body.getNumDofs();
 
-  std::vector<MujocoJointInertia::Joint> joints;
-  const std::vector<double> armature = {1.0, 1.0, 1.0, 1.0, 2.7538, 1.0, 1.0};
-  for (int i = 0; i < 7; ++i)
-    joints.push_back({model.joints()[model.joint_index(kFetchArmJointNames[i])].velocity_index,
-                      armature[i], 50.0});
+  std::vector<MujocoJointInertia::Joint> joints = arm_joints(model, 1.0, 50.0);
+  joints[4].armature = 2.7538;  // forearm_roll
   MujocoJointInertia inertia(body, joints, 0.002);
   const btScalar* v = body.getVelocityVector();
   const std::vector<double> v_now(v, v + size);
@@ -93,10 +99,7 @@ TEST(MujocoJointInertia, SolveOnJointsIsTheCorrectedProduct) {
   RobotModel& model = env->robot().model();
   btMultiBody& body = model.multibody();
   const int size = 6 + body.getNumDofs();
-  std::vector<MujocoJointInertia::Joint> joints;
-  for (int i = 0; i < 7; ++i)
-    joints.push_back(
-        {model.joints()[model.joint_index(kFetchArmJointNames[i])].velocity_index, 1.0, 50.0});
+  std::vector<MujocoJointInertia::Joint> joints = arm_joints(model, 1.0, 50.0);
   joints.back().armature = 0.0;  // one joint without an armature
   MujocoJointInertia inertia(body, joints, 0.002);
   const btScalar* v = body.getVelocityVector();
@@ -224,10 +227,7 @@ TEST(MujocoJointInertia, EndSolveIsMujocosImplicitDamping) {
   RobotModel& model = env->robot().model();
   btMultiBody& body = model.multibody();
   const int size = 6 + body.getNumDofs();
-  std::vector<MujocoJointInertia::Joint> joints;
-  for (int i = 0; i < 7; ++i)
-    joints.push_back(
-        {model.joints()[model.joint_index(kFetchArmJointNames[i])].velocity_index, 1.0, 50.0});
+  std::vector<MujocoJointInertia::Joint> joints = arm_joints(model, 1.0, 50.0);
   for (const char* finger : {"r_gripper_finger_joint", "l_gripper_finger_joint"})
     joints.push_back({model.joints()[model.joint_index(finger)].velocity_index, 100.0, 1000.0});
   const double h = 0.002;
