@@ -70,6 +70,12 @@ class RunFolder {
   // The simulator fingerprint metadata.yaml records ("" for a run from before fingerprints, or
   // without metadata).
   std::string recorded_simulator() const;
+  // Whether the run was made with a simulator other than `simulator` (a fingerprint): its
+  // recorded one is known and differs.
+  bool made_with_another_simulator(const std::string& simulator) const {
+    const std::string recorded = recorded_simulator();
+    return !recorded.empty() && recorded != simulator;
+  }
   // Reads back the run's config. Throws ConfigError.
   ExperimentConfig load_config() const;
   // Writes the `finished` marker with a one-line summary.

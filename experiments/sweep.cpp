@@ -270,10 +270,8 @@ std::vector<SweepPoint> plan_sweep(const std::string& config_path,
 
 RunState run_state(const RunFolder& folder, const std::string& simulator) {
   if (folder.finished()) return RunState::kFinished;
-  if (folder.has_checkpoint()) {
-    const std::string recorded = folder.recorded_simulator();
-    return recorded.empty() || recorded == simulator ? RunState::kResume : RunState::kStale;
-  }
+  if (folder.has_checkpoint())
+    return folder.made_with_another_simulator(simulator) ? RunState::kStale : RunState::kResume;
   if (std::filesystem::exists(folder.config_file())) return RunState::kRestart;
   return RunState::kNew;
 }

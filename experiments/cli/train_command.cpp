@@ -123,12 +123,12 @@ int run_train_command(const TrainArguments& args, std::ostream& out, std::ostrea
     folder.emplace(*args.resume);
     config = folder->load_config();
     // A run continues with the simulator it was made with, or not at all (unless asked).
-    const std::string recorded = folder->recorded_simulator();
-    if (!args.any_simulator && !recorded.empty() &&
-        recorded != sim::default_simulator_fingerprint())
+    if (!args.any_simulator &&
+        folder->made_with_another_simulator(sim::default_simulator_fingerprint()))
       throw std::runtime_error(
-          folder->metadata_file().string() + ": the run was made with simulator " + recorded +
-          ", this build's is " + sim::default_simulator_fingerprint() +
+          folder->metadata_file().string() + ": the run was made with simulator " +
+          folder->recorded_simulator() + ", this build's is " +
+          sim::default_simulator_fingerprint() +
           " (the physics changed): resuming would mix the two; start the run again, or "
           "resume with --any-simulator");
     for (const std::string& text : overrides) {
