@@ -113,6 +113,12 @@ void MujocoContactSolver::remove_joint_inertia(const MujocoJointInertia* inertia
   std::erase(joint_inertias_, inertia);
 }
 
+MujocoJointInertia* MujocoContactSolver::joint_inertia(const btMultiBody* multibody) const {
+  for (MujocoJointInertia* inertia : joint_inertias_)
+    if (&inertia->multibody() == multibody) return inertia;
+  return nullptr;
+}
+
 const MujocoJointInertia* MujocoContactSolver::active_joint_inertia(
     const btMultiBody* multibody) const {
   for (const MujocoJointInertia* inertia : joint_inertias_)
@@ -423,11 +429,17 @@ MujocoContactSolver::SideTerms MujocoContactSolver::fill_side(btMultiBodySolverC
     m_data.m_deltaVelocitiesUnitImpulse.resize(jacobian_index + ndof);
     btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
     btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
-    multibody->fillConstraintJacobianMultiDof(side.link, p_WC, angular, linear, jacobian,
-                                              m_data.scratch_r, m_data.scratch_v, m_data.scratch_m);
-    // M^-1 J^T, with MuJoCo's armature where it applies.
-    MujocoJointInertia::row_response(*multibody, active_joint_inertia(multibody), jacobian, delta,
-                                     m_data.scratch_r, m_data.scratch_v);
+    // The Jacobian and M^-1 J^T: MuJoCo's (M + A)^-1 J^T from the joint inertia's factor where
+    // one is active, else Bullet's.
+    const MujocoJointInertia* inertia = active_joint_inertia(multibody);
+    if (inertia != nullptr)
+      inertia->point_jacobian(side.link, p_WC, angular, linear, jacobian);
+    else
+      multibody->fillConstraintJacobianMultiDof(side.link, p_WC, angular, linear, jacobian,
+                                                m_data.scratch_r, m_data.scratch_v,
+                                                m_data.scratch_m);
+    MujocoJointInertia::row_response(*multibody, inertia, jacobian, delta, m_data.scratch_r,
+                                     m_data.scratch_v);
     const btScalar* qdot = multibody->getVelocityVector();
     const auto start = start_velocities_.find(multibody);
     const bool have_start =
@@ -517,7 +529,7 @@ double MujocoContactSolver::correct_row_side(btMultiBodySolverConstraint& row,
   const btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
   btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
   scratch_delta_.assign(delta, delta + ndof);
-  inertia->correct(delta);
+  inertia->solve(jacobian, delta);
   double change = 0.0;
   for (int i = 0; i < ndof; ++i) {
     change += jacobian[i] * (delta[i] - scratch_delta_[i]);

@@ -124,6 +124,8 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   // it before destroying it).
   void add_joint_inertia(MujocoJointInertia* inertia);
   void remove_joint_inertia(const MujocoJointInertia* inertia);
+  // The multibody's joint inertia, or nullptr.
+  MujocoJointInertia* joint_inertia(const btMultiBody* multibody) const;
   // The multibody's joint inertia while a solve is under way, or nullptr.
   const MujocoJointInertia* active_joint_inertia(const btMultiBody* multibody) const;
 

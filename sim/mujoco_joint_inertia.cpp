@@ -1,42 +1,176 @@
 #include "sim/mujoco_joint_inertia.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
 namespace nsr::sim {
+namespace {
+
+Eigen::Vector3d to_eigen(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+Eigen::Matrix3d to_eigen(const btMatrix3x3& m) {
+  Eigen::Matrix3d result;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) result(i, j) = m[i][j];
+  return result;
+}
+
+}  // namespace
 
 MujocoJointInertia::MujocoJointInertia(btMultiBody& multibody, std::vector<Joint> joints,
                                        double timestep_s)
-    : multibody_(multibody),
-      joints_(std::move(joints)),
-      timestep_s_(timestep_s),
-      size_(6 + multibody.getNumDofs()) {
-  const int k = static_cast<int>(joints_.size());
-  for (const Joint& joint : joints_) {
-    if (joint.velocity_index < 6 || joint.velocity_index >= size_)
+    : multibody_(multibody), dofs_(multibody.getNumDofs()) {
+  if (!multibody.hasFixedBase())
+    throw std::invalid_argument("MujocoJointInertia: the multibody must have a fixed base");
+  const int links = multibody.getNumLinks();
+  dof_of_link_.assign(links, -1);
+  for (int i = 0; i < links; ++i) {
+    const btMultibodyLink& link = multibody.getLink(i);
+    if (link.m_dofCount > 1 ||
+        (link.m_dofCount == 1 && link.m_jointType != btMultibodyLink::eRevolute &&
+         link.m_jointType != btMultibodyLink::ePrismatic))
+      throw std::invalid_argument("MujocoJointInertia: link " + std::to_string(i) +
+                                  " has a joint other than revolute, prismatic or fixed");
+    if (link.m_dofCount == 1) dof_of_link_[i] = link.m_dofOffset;
+  }
+  armature_ = Eigen::VectorXd::Zero(dofs_);
+  damping_ = Eigen::VectorXd::Zero(dofs_);
+  for (const Joint& joint : joints) {
+    if (joint.velocity_index < 6 || joint.velocity_index >= 6 + dofs_)
       throw std::invalid_argument("MujocoJointInertia: velocity index " +
                                   std::to_string(joint.velocity_index) + " outside 6.." +
-                                  std::to_string(size_ - 1));
+                                  std::to_string(5 + dofs_));
     if (joint.armature < 0 || joint.damping < 0)
       throw std::invalid_argument("MujocoJointInertia: armature and damping must be >= 0");
+    armature_[joint.velocity_index - 6] = joint.armature;
+    damping_[joint.velocity_index - 6] = timestep_s * joint.damping;
   }
-  is_joint_.assign(size_, 0);
-  for (const Joint& joint : joints_) is_joint_[joint.velocity_index] = 1;
-  G_.resize(size_, k);
-  GK_.resize(size_, k);
-  H_.resize(size_, k);
-  damping_gain_.resize(k, k);
-  scratch_kk_.resize(k, k);
-  EtG_.resize(k, k);
-  K_.resize(k, k);
-  lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(k);
-  damping_.resize(k);
-  for (int j = 0; j < k; ++j) damping_[j] = timestep_s_ * joints_[j].damping;
-  scratch_k_.resize(k);
-  correct_scratch_.resize(k);
-  scratch_n_.resize(size_);
-  unit_force_.assign(size_, 0.0);
-  mobility_.assign(size_, 0.0);
+  R_WL_.resize(links);
+  p_BL_.resize(links);
+  axis_w_.resize(links);
+  axis_v_.resize(links);
+  composite_mass_.resize(links);
+  composite_moment_.resize(links);
+  composite_inertia_.resize(links);
+  mass_ = Eigen::MatrixXd::Zero(dofs_, dofs_);
+  scratch_matrix_ = Eigen::MatrixXd::Zero(dofs_, dofs_);
+  for (Cholesky* cholesky : {&factor_, &damped_}) {
+    cholesky->lower.assign(dofs_ * dofs_, 0.0);
+    cholesky->inverse_diagonal.assign(dofs_, 0.0);
+  }
+  scratch_dv_ = Eigen::VectorXd::Zero(dofs_);
+  scratch_rhs_ = Eigen::VectorXd::Zero(dofs_);
+  inverse_ = Eigen::MatrixXd::Zero(dofs_, dofs_);
+  applied_ = Eigen::VectorXd::Zero(6 + dofs_);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The joint-space inertia
+// ---------------------------------------------------------------------------------------------
+
+void MujocoJointInertia::update_kinematics() {
+  const int links = multibody_.getNumLinks();
+  // Kinematics from Bullet's cached joint transforms, as fillConstraintJacobianMultiDof walks
+  // them: rot_from_world of a link is its parent's turned by the parent-to-link rotation, and
+  // its centre of mass lies m_cachedRVector (in the link's frame) from its parent's.
+  const Eigen::Matrix3d R_BW = to_eigen(btMatrix3x3(multibody_.getWorldToBaseRot()));
+  for (int i = 0; i < links; ++i) {
+    const btMultibodyLink& link = multibody_.getLink(i);
+    const Eigen::Matrix3d R_LP = to_eigen(btMatrix3x3(link.m_cachedRotParentToThis));
+    const Eigen::Matrix3d R_LW =
+        R_LP * (link.m_parent < 0 ? R_BW : Eigen::Matrix3d(R_WL_[link.m_parent].transpose()));
+    R_WL_[i] = R_LW.transpose();
+    const Eigen::Vector3d p_BP = link.m_parent < 0 ? Eigen::Vector3d::Zero() : p_BL_[link.m_parent];
+    p_BL_[i] = p_BP + R_WL_[i] * to_eigen(link.m_cachedRVector);
+    // The joint's motion per unit velocity: Bullet's axes (top: angular, bottom: the velocity of
+    // the link's centre of mass) in the world, the velocity taken at the base's origin.
+    if (dof_of_link_[i] >= 0) {
+      const Eigen::Vector3d v_L = R_WL_[i] * to_eigen(link.getAxisBottom(0));
+      if (link.m_jointType == btMultibodyLink::eRevolute) {
+        axis_w_[i] = R_WL_[i] * to_eigen(link.getAxisTop(0));
+        axis_v_[i] = v_L - axis_w_[i].cross(p_BL_[i]);
+      } else {
+        axis_w_[i].setZero();
+        axis_v_[i] = v_L;
+      }
+    }
+  }
+}
+
+void MujocoJointInertia::compute_mass_matrix() {
+  const int links = multibody_.getNumLinks();
+  for (int i = 0; i < links; ++i) {
+    // The link's own spatial inertia about the base's origin.
+    const double m = multibody_.getLinkMass(i);
+    const Eigen::Vector3d& p = p_BL_[i];
+    composite_mass_[i] = m;
+    composite_moment_[i] = m * p;
+    composite_inertia_[i] =
+        R_WL_[i] * to_eigen(multibody_.getLinkInertia(i)).asDiagonal() * R_WL_[i].transpose() +
+        m * (p.squaredNorm() * Eigen::Matrix3d::Identity() - p * p.transpose());
+  }
+  // Composite bodies: each subtree summed into its root (Bullet numbers parents before children).
+  for (int i = links - 1; i >= 0; --i) {
+    const int parent = multibody_.getLink(i).m_parent;
+    if (parent < 0) continue;
+    composite_mass_[parent] += composite_mass_[i];
+    composite_moment_[parent] += composite_moment_[i];
+    composite_inertia_[parent] += composite_inertia_[i];
+  }
+  // M(i, j) = S_j . (I_i S_i) for j = i and every ancestor of i (I_i: i's composite body).
+  for (int i = 0; i < links; ++i) {
+    const int dof_i = dof_of_link_[i];
+    if (dof_i < 0) continue;
+    const Eigen::Vector3d& w = axis_w_[i];
+    const Eigen::Vector3d& v = axis_v_[i];
+    const Eigen::Vector3d& h = composite_moment_[i];
+    const Eigen::Vector3d momentum = composite_mass_[i] * v - h.cross(w);
+    const Eigen::Vector3d angular_momentum = composite_inertia_[i] * w + h.cross(v);
+    for (int j = i; j >= 0; j = multibody_.getLink(j).m_parent) {
+      const int dof_j = dof_of_link_[j];
+      if (dof_j < 0) continue;
+      const double entry = axis_w_[j].dot(angular_momentum) + axis_v_[j].dot(momentum);
+      mass_(dof_i, dof_j) = entry;
+      mass_(dof_j, dof_i) = entry;
+    }
+  }
+}
+
+void MujocoJointInertia::factor(const Eigen::MatrixXd& matrix, Cholesky& cholesky) const {
+  // Cholesky-Banachiewicz, row by row: L_ij = (A_ij - sum_k<j L_ik L_jk) / L_jj.
+  const int n = dofs_;
+  double* L = cholesky.lower.data();
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j <= i; ++j) {
+      double sum = matrix(i, j);
+      for (int k = 0; k < j; ++k) sum -= L[i * n + k] * L[j * n + k];
+      if (i == j) {
+        // A matrix that is not positive definite (a non-finite state) leaves NaN, which the
+        // simulator's state checks report.
+        const double diagonal = std::sqrt(sum);
+        L[i * n + i] = diagonal;
+        cholesky.inverse_diagonal[i] = 1.0 / diagonal;
+      } else {
+        L[i * n + j] = sum * cholesky.inverse_diagonal[j];
+      }
+    }
+  }
+}
+
+void MujocoJointInertia::solve_in_place(const Cholesky& cholesky, double* x) const {
+  const int n = dofs_;
+  const double* L = cholesky.lower.data();
+  for (int i = 0; i < n; ++i) {  // L y = x
+    double sum = x[i];
+    for (int k = 0; k < i; ++k) sum -= L[i * n + k] * x[k];
+    x[i] = sum * cholesky.inverse_diagonal[i];
+  }
+  for (int i = n - 1; i >= 0; --i) {  // L^T z = y
+    double sum = x[i];
+    for (int k = i + 1; k < n; ++k) sum -= L[k * n + i] * x[k];
+    x[i] = sum * cholesky.inverse_diagonal[i];
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -44,83 +178,74 @@ MujocoJointInertia::MujocoJointInertia(btMultiBody& multibody, std::vector<Joint
 // ---------------------------------------------------------------------------------------------
 
 void MujocoJointInertia::begin_solve(const std::vector<double>& v_start) {
-  const int k = static_cast<int>(joints_.size());
-  // G = M^-1 E: Bullet's mobility under a unit force on each armature joint.
-  for (int j = 0; j < k; ++j) {
-    unit_force_[joints_[j].velocity_index] = 1.0;
-    multibody_.calcAccelerationDeltasMultiDof(unit_force_.data(), mobility_.data(), scratch_r_,
-                                              scratch_v_);
-    unit_force_[joints_[j].velocity_index] = 0.0;
-    for (int i = 0; i < size_; ++i) G_(i, j) = mobility_[i];
-  }
-  // K = (A^-1 + E^T G)^-1 = (I + A E^T G)^-1 A (defined for a zero armature too), then G K
-  // and H = (M + A)^-1 E = G - G K E^T G.
-  for (int i = 0; i < k; ++i)
-    for (int j = 0; j < k; ++j) EtG_(i, j) = G_(joints_[i].velocity_index, j);
-  for (int i = 0; i < k; ++i)
-    for (int j = 0; j < k; ++j) scratch_kk_(i, j) = (i == j) + joints_[i].armature * EtG_(i, j);
-  lu_.compute(scratch_kk_);
-  K_ = lu_.inverse();
-  for (int j = 0; j < k; ++j) K_.col(j) *= joints_[j].armature;
-  GK_.noalias() = G_ * K_;
-  H_ = G_;
-  H_.noalias() -= GK_ * EtG_;
-  // The implicit damping's gain (I + B S)^-1 B, S = E^T H, B = h D (diagonal).
-  for (int i = 0; i < k; ++i)
-    for (int j = 0; j < k; ++j)
-      scratch_kk_(i, j) = (i == j) + damping_[i] * H_(joints_[i].velocity_index, j);
-  lu_.compute(scratch_kk_);
-  damping_gain_ = lu_.inverse();
-  for (int j = 0; j < k; ++j) damping_gain_.col(j) *= damping_[j];
+  update_kinematics();
+  compute_mass_matrix();
+  // Off-tree entries (two dofs on different branches) stay 0 from the construction.
+  scratch_matrix_ = mass_;
+  scratch_matrix_.diagonal() += armature_;
+  factor(scratch_matrix_, factor_);
+  inverse_.setIdentity();
+  for (int j = 0; j < dofs_; ++j) solve_in_place(factor_, inverse_.col(j).data());
+  scratch_matrix_.diagonal() += damping_;
+  factor(scratch_matrix_, damped_);
 
-  // The free velocity change: h M^-1 f -> h (M + A)^-1 f.
+  // The free velocity change: h M^-1 f -> h (M + A)^-1 f = (M + A)^-1 M dv.
   const btScalar* v = multibody_.getVelocityVector();
-  for (int i = 0; i < size_; ++i) scratch_n_[i] = v[i] - v_start[i];
-  for (int j = 0; j < k; ++j) scratch_k_[j] = scratch_n_[joints_[j].velocity_index];
-  scratch_n_.noalias() = -GK_ * scratch_k_;
-  multibody_.applyDeltaVeeMultiDof(scratch_n_.data(), 1.0);
+  for (int i = 0; i < dofs_; ++i) scratch_dv_[i] = v[6 + i] - v_start[6 + i];
+  scratch_rhs_.noalias() = mass_ * scratch_dv_;
+  solve_in_place(factor_, scratch_rhs_.data());
+  // Applied as a change of the velocity vector (6 + dofs; the base's part 0).
+  applied_.setZero();
+  applied_.tail(dofs_) = scratch_rhs_ - scratch_dv_;
+  multibody_.applyDeltaVeeMultiDof(applied_.data(), 1.0);
   active_ = true;
 }
 
-void MujocoJointInertia::correct(btScalar* delta) const {
-  // delta -= G K (E^T delta).
-  const int k = static_cast<int>(joints_.size());
-  for (int j = 0; j < k; ++j) correct_scratch_[j] = delta[joints_[j].velocity_index];
-  for (int i = 0; i < size_; ++i) delta[i] -= GK_.row(i).dot(correct_scratch_);
+void MujocoJointInertia::solve(const btScalar* jacobian, btScalar* delta) const {
+  for (int i = 0; i < 6 + dofs_; ++i) delta[i] = 0.0;
+  Eigen::Map<Eigen::VectorXd> result(delta + 6, dofs_);
+  for (int k = 0; k < dofs_; ++k)
+    if (jacobian[6 + k] != 0) result += jacobian[6 + k] * inverse_.col(k);
 }
 
-bool MujocoJointInertia::solve_on_joints(const btScalar* jacobian, btScalar* delta) const {
-  // A fixed base's six entries move nothing (Bullet fills them anyway).
-  for (int i = multibody_.hasFixedBase() ? 6 : 0; i < size_; ++i)
-    if (jacobian[i] != 0 && !is_joint_[i]) return false;
-  // J^T = E c, so (M + A)^-1 J^T = (M + A)^-1 E c = H c.
-  const int k = static_cast<int>(joints_.size());
-  for (int j = 0; j < k; ++j) correct_scratch_[j] = jacobian[joints_[j].velocity_index];
-  for (int i = 0; i < size_; ++i) delta[i] = H_.row(i).dot(correct_scratch_);
-  return true;
+void MujocoJointInertia::point_jacobian(int link, const btVector3& p_WC, const btVector3& angular_W,
+                                        const btVector3& linear_W, btScalar* jacobian) const {
+  for (int i = 0; i < 6 + dofs_; ++i) jacobian[i] = 0.0;
+  const Eigen::Vector3d p_BC = to_eigen(p_WC - multibody_.getBasePos());
+  const Eigen::Vector3d linear = to_eigen(linear_W);
+  const Eigen::Vector3d angular = to_eigen(angular_W);
+  // Per unit velocity of an ancestor's joint: linear . (v_B + omega x p_BC) + angular . omega
+  // = linear . v_B + (p_BC x linear + angular) . omega.
+  const Eigen::Vector3d moment = p_BC.cross(linear) + angular;
+  for (int j = link; j >= 0; j = multibody_.getLink(j).m_parent) {
+    const int dof = dof_of_link_[j];
+    if (dof < 0) continue;
+    jacobian[6 + dof] = linear.dot(axis_v_[j]) + moment.dot(axis_w_[j]);
+  }
 }
 
 void MujocoJointInertia::row_response(btMultiBody& multibody, const MujocoJointInertia* inertia,
                                       const btScalar* jacobian, btScalar* delta,
                                       btAlignedObjectArray<btScalar>& scratch_r,
                                       btAlignedObjectArray<btVector3>& scratch_v) {
-  if (inertia != nullptr && inertia->solve_on_joints(jacobian, delta)) return;
+  if (inertia != nullptr) {
+    inertia->solve(jacobian, delta);
+    return;
+  }
   multibody.calcAccelerationDeltasMultiDof(jacobian, delta, scratch_r, scratch_v);
-  if (inertia != nullptr) inertia->correct(delta);
 }
 
 void MujocoJointInertia::end_solve(const std::vector<double>& v_start) {
-  const int k = static_cast<int>(joints_.size());
-  // dv = v_free + the solver's impulses - v_start, then dv -> dv - H (I + B S)^-1 B E^T dv.
+  // dv = v_free + the solver's impulses - v_start, then dv -> (M + A + h D)^-1 (M + A) dv.
   const btScalar* v = multibody_.getVelocityVector();
   const btScalar* dv_solver = multibody_.getDeltaVelocityVector();
-  for (int j = 0; j < k; ++j) {
-    const int i = joints_[j].velocity_index;
-    scratch_k_[j] = v[i] + dv_solver[i] - v_start[i];
-  }
-  correct_scratch_.noalias() = damping_gain_ * scratch_k_;
-  scratch_n_.noalias() = -H_ * correct_scratch_;
-  multibody_.applyDeltaVeeMultiDof(scratch_n_.data(), 1.0);
+  for (int i = 0; i < dofs_; ++i) scratch_dv_[i] = v[6 + i] + dv_solver[6 + i] - v_start[6 + i];
+  scratch_rhs_.noalias() = mass_ * scratch_dv_;
+  scratch_rhs_ += armature_.cwiseProduct(scratch_dv_);
+  solve_in_place(damped_, scratch_rhs_.data());
+  applied_.setZero();
+  applied_.tail(dofs_) = scratch_rhs_ - scratch_dv_;
+  multibody_.applyDeltaVeeMultiDof(applied_.data(), 1.0);
   active_ = false;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
-// MuJoCo's armature and implicit joint damping for a Bullet multibody.
+// MuJoCo's armature and implicit joint damping for a Bullet multibody, by the dense joint-space
+// inertia.
 //
 // MuJoCo adds a joint's armature to the diagonal of the joint-space inertia only: M + A, with A
 // diagonal. Bullet's articulated-body algorithm has no such term (an inertia added to the child
@@ -8,15 +9,15 @@
 // them). MuJoCo's Euler integrator also takes the joint damping D implicitly: the solver finds the
 // constraint forces with M + A, and the velocity is then advanced with (M + A + h D)^-1.
 //
-// This class gives Bullet's solve both, exactly, through low-rank corrections of Bullet's M^-1
-// (Woodbury's identity over the k joints that carry an armature, E the k columns of the identity):
-//   (M + E A E^T)^-1 x = P x,  P = I - G K E^T,  G = M^-1 E,  K = (I + A E^T G)^-1 A
-// (= (A^-1 + E^T G)^-1, and defined for a zero armature);
-// each substep G costs k of Bullet's M^-1 products. The solver (sim/mujoco_contact_solver)
-//   - at the start of its setup, replaces the free velocity change h M^-1 f by P of it;
-//   - replaces each row's M^-1 J^T by P of it (and the row's A_ii and terms with it);
-//   - at its finish, replaces the substep's velocity change dv by (M + A + h D)^-1 (M + A) dv
-//     = dv - H (I + B S)^-1 B E^T dv,  H = P G,  S = E^T H,  B = h D.
+// As MuJoCo does, this class forms M once per substep (the composite-rigid-body algorithm, in the
+// world frame about the base's origin) and factors M + A and M + A + h D (Cholesky; a robot's
+// 15 dofs make both a few microseconds). The solver (sim/mujoco_contact_solver)
+//   - at the start of its setup, replaces Bullet's free velocity change dv = h M^-1 f by
+//     (M + A)^-1 M dv = h (M + A)^-1 f;
+//   - takes each row's (M + A)^-1 J^T from the factor (row_response), and its Jacobian from the
+//     same kinematics (point_jacobian), instead of Bullet's articulated-body passes;
+//   - at its finish, replaces the substep's velocity change dv by (M + A + h D)^-1 (M + A) dv.
+// Only a fixed-base multibody (the Fetch stands on its base's slides) is supported.
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 
@@ -35,31 +36,33 @@ class MujocoJointInertia {
     double damping = 0.0;
   };
 
-  // The joints of `multibody` (not owned) with an armature or a damping to take implicitly
-  // (armature >= 0: a joint without one, as MuJoCo's base slides, is only damped), stepped
-  // with dt.
+  // The joints of `multibody` (not owned; fixed base) with an armature or a damping to take
+  // implicitly (armature >= 0: a joint without one, as MuJoCo's base slides, is only damped),
+  // stepped with dt.
   MujocoJointInertia(btMultiBody& multibody, std::vector<Joint> joints, double timestep_s);
 
   // The multibody it corrects.
   const btMultiBody& multibody() const { return multibody_; }
 
   // ------------------------------------------------------------------ one substep's solve
-  // At the start of the solver's setup (Bullet's free velocities computed, no rows yet): the
-  // corrections at the current configuration, and the free velocity change v - v_start replaced
+  // At the start of the solver's setup (Bullet's free velocities computed, no rows yet): M and the
+  // factors at the current configuration, and the free velocity change v - v_start replaced
   // by its (M + A)^-1 version. v_start: the velocities at the start of the substep (6 + dofs).
   void begin_solve(const std::vector<double>& v_start);
-  // Whether begin_solve ran for this substep and end_solve has not (the corrections are valid).
+  // Whether begin_solve ran for this substep and end_solve has not (the factors are valid).
   bool active() const { return active_; }
-  // Replaces an M^-1 J^T column (6 + dofs) by (M + A)^-1 J^T, in place.
-  void correct(btScalar* delta) const;
-  // Writes (M + A)^-1 J^T (6 + dofs) for a row J (6 + dofs) that is zero off this class's
-  // joints, as H E^T J^T, without an M^-1 product (a joint limit's row, or a contact on a body
-  // that only these joints move, as the base on its slides); returns false, writing nothing,
-  // for any other row.
-  bool solve_on_joints(const btScalar* jacobian, btScalar* delta) const;
-  // A solver row's M^-1 J^T (6 + dofs) for `multibody`: Bullet's, or through `inertia` (MuJoCo's
-  // (M + A)^-1 J^T, directly for a row on its joints) when it is not nullptr. The scratch arrays
-  // are Bullet's solver's.
+  // The links' world poses, centres of mass and joint motions at the multibody's present
+  // configuration, for point_jacobian (begin_solve updates them too).
+  void update_kinematics();
+  // Writes (M + A)^-1 J^T (6 + dofs; the fixed base's six entries 0) for a row J (6 + dofs).
+  void solve(const btScalar* jacobian, btScalar* delta) const;
+  // Writes the Jacobian (6 + dofs; the base's six entries 0) of a row on link `link` (-1: the
+  // base) at the point p_WC: (linear . v_C + angular . omega) per unit joint velocity, as Bullet's
+  // fillConstraintJacobianMultiDof computes it (from the last update_kinematics).
+  void point_jacobian(int link, const btVector3& p_WC, const btVector3& angular_W,
+                      const btVector3& linear_W, btScalar* jacobian) const;
+  // A solver row's M^-1 J^T (6 + dofs) for `multibody`: Bullet's, or MuJoCo's (M + A)^-1 J^T
+  // through `inertia` when it is not nullptr. The scratch arrays are Bullet's solver's.
   static void row_response(btMultiBody& multibody, const MujocoJointInertia* inertia,
                            const btScalar* jacobian, btScalar* delta,
                            btAlignedObjectArray<btScalar>& scratch_r,
@@ -68,30 +71,57 @@ class MujocoJointInertia {
   // velocity change through MuJoCo's implicit damping.
   void end_solve(const std::vector<double>& v_start);
 
+  // ------------------------------------------------------------------ for tests
+  // The joint-space inertia M (dofs square, without the armature) of the last begin_solve.
+  const Eigen::MatrixXd& mass_matrix() const { return mass_; }
+
  private:
+  // M (the composite-rigid-body algorithm) from the kinematics of update_kinematics.
+  void compute_mass_matrix();
+
   btMultiBody& multibody_;
-  std::vector<Joint> joints_;
-  std::vector<char> is_joint_;  // per velocity index (6 + dofs): one of joints_
-  double timestep_s_;
-  int size_;  // 6 + dofs
+  int dofs_;  // the multibody's dofs (the velocity vector has 6 more, the fixed base's)
   bool active_ = false;
 
-  Eigen::MatrixXd G_;                        // M^-1 E (size x k)
-  Eigen::MatrixXd GK_;                       // G K (size x k)
-  Eigen::MatrixXd H_;                        // (M + A)^-1 E (size x k)
-  Eigen::MatrixXd damping_gain_;             // (I + B S)^-1 B (k x k)
-  Eigen::MatrixXd EtG_;                      // E^T G (k x k)
-  Eigen::MatrixXd K_;                        // K (k x k)
-  Eigen::VectorXd damping_;                  // h D per joint
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;  // k x k
-  Eigen::MatrixXd scratch_kk_;               // k x k
-  Eigen::VectorXd scratch_k_;                // k
-  mutable Eigen::VectorXd correct_scratch_;  // k, for correct() and end_solve()
-  Eigen::VectorXd scratch_n_;                // size
-  std::vector<btScalar> unit_force_;         // scratch for Bullet's M^-1 products
-  std::vector<btScalar> mobility_;           // scratch
-  btAlignedObjectArray<btScalar> scratch_r_;
-  btAlignedObjectArray<btVector3> scratch_v_;
+  // Per dof: the armature and h D.
+  Eigen::VectorXd armature_;
+  Eigen::VectorXd damping_;
+
+  // Kinematics per link (world frame; points relative to the base's origin p_WB).
+  std::vector<Eigen::Matrix3d> R_WL_;    // the link frame's orientation
+  std::vector<Eigen::Vector3d> p_BL_;    // the link's centre of mass
+  std::vector<Eigen::Vector3d> axis_w_;  // its joint's motion per unit velocity: omega
+  std::vector<Eigen::Vector3d> axis_v_;  // and the velocity of the point at the base's origin
+  std::vector<int> dof_of_link_;         // the link's dof (-1: a fixed joint)
+  // The composite bodies (each link's subtree) about the base's origin: mass, first moment
+  // m p and rotational inertia.
+  std::vector<double> composite_mass_;
+  std::vector<Eigen::Vector3d> composite_moment_;
+  std::vector<Eigen::Matrix3d> composite_inertia_;
+
+  // A Cholesky factor L (L L^T = the matrix; row-major lower triangle, dofs square), written by
+  // factor() and used by solve_in_place(): plain loops, as Eigen's dynamic-size triangular
+  // solves cost several times the arithmetic of a 15-dof robot.
+  struct Cholesky {
+    std::vector<double> lower;
+    std::vector<double> inverse_diagonal;  // 1 / L_ii
+  };
+  // Factors the symmetric positive definite `matrix` into `cholesky`.
+  void factor(const Eigen::MatrixXd& matrix, Cholesky& cholesky) const;
+  // x <- (L L^T)^-1 x for x of dofs entries.
+  void solve_in_place(const Cholesky& cholesky, double* x) const;
+
+  Eigen::MatrixXd mass_;            // M (dofs square)
+  Eigen::MatrixXd scratch_matrix_;  // M + A, then M + A + h D
+  Cholesky factor_;                 // of M + A
+  // (M + A)^-1 (dofs square, column-major): a row's (M + A)^-1 J^T is the sum of its columns
+  // over the row's nonzero entries (a joint limit's one, a base contact's three), without the
+  // sequential triangular solves.
+  Eigen::MatrixXd inverse_;
+  Cholesky damped_;              // of M + A + h D
+  Eigen::VectorXd scratch_dv_;   // dofs
+  Eigen::VectorXd scratch_rhs_;  // dofs
+  Eigen::VectorXd applied_;      // a velocity change (6 + dofs)
 };
 
 }  // namespace nsr::sim

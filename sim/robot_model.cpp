@@ -224,11 +224,14 @@ void RobotModel::inverse_mass_times(const btScalar* force, btScalar* result) {
   // Bullet's M^-1 needs the articulated inertias, which a forward-dynamics pass of zero length
   // computes without changing the state.
   btMultiBody& body = *multibody_;
+  // During a solve with MuJoCo's joint inertia: its (M + A)^-1.
+  if (const MujocoJointInertia* inertia = world_.contact_solver().active_joint_inertia(&body)) {
+    inertia->solve(force, result);
+    return;
+  }
   body.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_r_, scratch_v_, scratch_m_,
                                                             false, false, false);
   body.calcAccelerationDeltasMultiDof(force, result, scratch_r_, scratch_v_);
-  if (const MujocoJointInertia* inertia = world_.contact_solver().active_joint_inertia(&body))
-    inertia->correct(result);
 }
 
 Eigen::Vector2d RobotModel::mujoco_inverse_weight(int bullet_link, const Eigen::Vector3d& p_WP) {

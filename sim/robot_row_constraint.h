@@ -32,9 +32,9 @@ class RobotRowConstraint : public btMultiBodyConstraint {
   // Fills `row` (just appended by the caller) for the Jacobian `jacobian` (6 + dofs) on the
   // robot, with impulse bounds [lower, upper], as Bullet's fillMultiBodyConstraint does for a
   // row without position error and target velocity 0, but with the solve's M^-1 J^T: MuJoCo's
-  // (M + A)^-1 J^T where a joint inertia is active (H E^T J^T without an M^-1 product for a row
-  // on its joints only), and no body B (its Jacobian is zero: the solver skips it). Returns the
-  // row's velocity J v. Call begin_rows() first in each createConstraintRows.
+  // (M + A)^-1 J^T where a joint inertia is active, and no body B (its Jacobian is zero: the solver
+  // skips it). Returns the row's velocity J v. Call begin_rows() first in each
+  // createConstraintRows.
   double fill_robot_row(btMultiBodySolverConstraint& row, btMultiBodyJacobianData& data,
                         const btScalar* jacobian, double lower, double upper);
   // Starts a createConstraintRows: looks up the robot's active joint inertia.

@@ -5,6 +5,9 @@
 #include <cmath>
 
 #include "sim/bullet_conversions.h"
+#include "sim/mujoco_contact_solver.h"
+#include "sim/mujoco_joint_inertia.h"
+#include "sim/physics_world.h"
 #include "sim/robot_model.h"
 
 namespace nsr::sim {
@@ -66,15 +69,23 @@ void SoftWeldConstraint::before_substep(double dt_s) {
   const btScalar* qdot = body.getVelocityVector();
   const btVector3 p_WF = to_bullet(Eigen::Vector3d(X_WF.translation()));
   const btVector3 zero(0, 0, 0);
+  // The rows' Jacobians: from MuJoCo's joint inertia's kinematics where the robot has one
+  // (sim/mujoco_joint_inertia), else Bullet's.
+  MujocoJointInertia* inertia = robot_.world().contact_solver().joint_inertia(&body);
+  if (inertia != nullptr) inertia->update_kinematics();
   for (int row = 0; row < 6; ++row) {
     const int axis = row % 3;
     const bool angular = row >= 3;
     const btVector3 direction =
         angular ? angular_axes[axis] : btVector3(axis == 0, axis == 1, axis == 2);
     btScalar* jacobian = jacobianA(row);
-    body.fillConstraintJacobianMultiDof(m_linkA, p_WF, angular ? direction : zero,
-                                        angular ? zero : direction, jacobian, scratch_r_,
-                                        scratch_v_, scratch_m_);
+    if (inertia != nullptr)
+      inertia->point_jacobian(m_linkA, p_WF, angular ? direction : zero, angular ? zero : direction,
+                              jacobian);
+    else
+      body.fillConstraintJacobianMultiDof(m_linkA, p_WF, angular ? direction : zero,
+                                          angular ? zero : direction, jacobian, scratch_r_,
+                                          scratch_v_, scratch_m_);
     double v = 0.0;  // row velocity at the start of the substep
     for (int i = 0; i < m_jacSizeA; ++i) v += jacobian[i] * qdot[i];
     const double r = angular ? orientation_error(axis) : position_error(axis);

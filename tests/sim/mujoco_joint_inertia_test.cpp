@@ -1,5 +1,6 @@
-// MuJoCo's exact armature and implicit damping (sim/mujoco_joint_inertia): the low-rank
-// corrections against the dense algebra, and the experiment's setup against MuJoCo's.
+// MuJoCo's exact armature and implicit damping (sim/mujoco_joint_inertia): the composite-rigid-
+// body M, the factors and the Jacobians against Bullet's and the dense algebra, and the
+// experiment's setup against MuJoCo's.
 
 #include "sim/mujoco_joint_inertia.h"
 
@@ -17,13 +18,18 @@
 namespace nsr::sim {
 namespace {
 
-// Bullet's M^-1 (6 + dofs square; the fixed base's rows and columns are zero).
+// Bullet's M^-1 (6 + dofs square; the fixed base's rows and columns are zero) at the present
+// configuration (a forward-dynamics pass of zero length first: the articulated inertias of the
+// last substep are those of the configuration before its position update).
 Eigen::MatrixXd bullet_inverse_mass(btMultiBody& body) {
   const int size = 6 + body.getNumDofs();
   Eigen::MatrixXd result(size, size);
   std::vector<btScalar> force(size, 0.0), response(size);
   btAlignedObjectArray<btScalar> scratch_r;
   btAlignedObjectArray<btVector3> scratch_v;
+  btAlignedObjectArray<btMatrix3x3> scratch_m;
+  body.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_r, scratch_v, scratch_m,
+                                                            false, false, false);
   for (int j = 0; j < size; ++j) {
     force[j] = 1.0;
     body.calcAccelerationDeltasMultiDof(force.data(), response.data(), scratch_r, scratch_v);
@@ -65,11 +71,16 @@ TEST(MujocoJointInertia, CorrectionIsTheInverseOfMassPlusDiagonalArmature) {
     M(joint.velocity_index - 6, joint.velocity_index - 6) += joint.armature;
   const Eigen::MatrixXd expected = M.inverse();
 
-  // Every column of M^-1 (a row's M^-1 J^T for J a unit row) corrected to (M + A)^-1.
+  // The composite-rigid-body M is Bullet's (the inverse of its articulated-body M^-1).
+  const Eigen::MatrixXd bullet_mass = inverse_mass.bottomRightCorner(dofs, dofs).inverse();
+  EXPECT_LT((inertia.mass_matrix() - bullet_mass).cwiseAbs().maxCoeff(),
+            1e-9 * bullet_mass.cwiseAbs().maxCoeff());
+  // (M + A)^-1 J^T for every unit row J (a column of (M + A)^-1); the base's entries 0.
   for (int j = 6; j < size; ++j) {
-    std::vector<btScalar> delta(size);
-    for (int i = 0; i < size; ++i) delta[i] = inverse_mass(i, j);
-    inertia.correct(delta.data());
+    std::vector<btScalar> jacobian(size, 0.0), delta(size, 1.0);
+    jacobian[j] = 1.0;
+    inertia.solve(jacobian.data(), delta.data());
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(delta[i], 0.0);
     for (int i = 6; i < size; ++i)
       EXPECT_NEAR(delta[i], expected(i - 6, j - 6), 1e-9 * expected.cwiseAbs().maxCoeff())
           << "entry " << i << ", " << j;
@@ -78,47 +89,38 @@ TEST(MujocoJointInertia, CorrectionIsTheInverseOfMassPlusDiagonalArmature) {
   std::vector<btScalar> jacobian(size, 0.0), delta(size);
   jacobian[joints[1].velocity_index] = 1.0;
   jacobian[joints[3].velocity_index] = -0.5;
-  for (int i = 0; i < size; ++i) {
-    delta[i] = 0.0;
-    for (int k = 0; k < size; ++k) delta[i] += inverse_mass(i, k) * jacobian[k];
-  }
   const int a = joints[1].velocity_index - 6, b = joints[3].velocity_index - 6;
   const double want =
       expected(a, a) - 0.5 * (expected(a, b) + expected(b, a)) + 0.25 * expected(b, b);
-  inertia.correct(delta.data());
+  inertia.solve(jacobian.data(), delta.data());
   double inverse_mass_of_row = 0.0;
   for (int i = 0; i < size; ++i) inverse_mass_of_row += jacobian[i] * delta[i];
   EXPECT_NEAR(inverse_mass_of_row, want, 1e-9 * want);
 }
 
-TEST(MujocoJointInertia, SolveOnJointsIsTheCorrectedProduct) {
-  // A row on the armature joints only (a joint limit's, a base contact's): H E^T J^T equals
-  // (M + A)^-1 J^T from Bullet's M^-1 product and the correction; any other row is refused.
+TEST(MujocoJointInertia, PointJacobianIsBullets) {
+  // A row's Jacobian from the substep's kinematics equals Bullet's fillConstraintJacobianMultiDof
+  // on every link (the fixed base's six entries, which move nothing, are 0 here).
   std::unique_ptr<FetchEnv> env = make_fetch_env("FetchPickAndPlace");
   env->step(Eigen::Vector4d(0.3, -0.2, 0.1, 0.5));
   RobotModel& model = env->robot().model();
   btMultiBody& body = model.multibody();
   const int size = 6 + body.getNumDofs();
-  std::vector<MujocoJointInertia::Joint> joints = arm_joints(model, 1.0, 50.0);
-  joints.back().armature = 0.0;  // one joint without an armature
-  MujocoJointInertia inertia(body, joints, 0.002);
+  MujocoJointInertia inertia(body, arm_joints(model, 1.0, 50.0), 0.002);
   const btScalar* v = body.getVelocityVector();
   inertia.begin_solve(std::vector<double>(v, v + size));
-  const Eigen::MatrixXd inverse_mass = bullet_inverse_mass(body);
-  std::vector<btScalar> jacobian(size, 0.0), direct(size), expected(size, 0.0);
-  jacobian[joints[1].velocity_index] = 1.0;
-  jacobian[joints[6].velocity_index] = -0.5;
-  for (int i = 0; i < size; ++i)
-    for (int k = 0; k < size; ++k) expected[i] += inverse_mass(i, k) * jacobian[k];
-  inertia.correct(expected.data());
-  ASSERT_TRUE(inertia.solve_on_joints(jacobian.data(), direct.data()));
-  for (int i = 0; i < size; ++i)
-    EXPECT_NEAR(direct[i], expected[i], 1e-12 * inverse_mass.cwiseAbs().maxCoeff()) << i;
-  const int finger = model.joints()[model.joint_index("r_gripper_finger_joint")].velocity_index;
-  jacobian[finger] = 1.0;
-  const std::vector<btScalar> untouched = direct;
-  EXPECT_FALSE(inertia.solve_on_joints(jacobian.data(), direct.data()));
-  EXPECT_EQ(direct, untouched);
+  btAlignedObjectArray<btScalar> scratch_r;
+  btAlignedObjectArray<btVector3> scratch_v;
+  btAlignedObjectArray<btMatrix3x3> scratch_m;
+  const btVector3 p_WC(1.2, 0.8, 0.45), linear(0.6, -0.48, 0.64), angular(0.1, 0.7, -0.2);
+  for (int link = -1; link < body.getNumLinks(); ++link) {
+    std::vector<btScalar> bullet(size), ours(size, 7.0);
+    body.fillConstraintJacobianMultiDof(link, p_WC, angular, linear, bullet.data(), scratch_r,
+                                        scratch_v, scratch_m);
+    inertia.point_jacobian(link, p_WC, angular, linear, ours.data());
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(ours[i], 0.0);
+    for (int i = 6; i < size; ++i) EXPECT_NEAR(ours[i], bullet[i], 1e-12) << link << ", " << i;
+  }
 }
 
 TEST(MujocoJointInertia, AZeroArmatureJointIsOnlyDamped) {
@@ -135,10 +137,12 @@ TEST(MujocoJointInertia, AZeroArmatureJointIsOnlyDamped) {
   inertia.begin_solve(v_now);
   const Eigen::MatrixXd inverse_mass = bullet_inverse_mass(body);
   for (int j = 6; j < size; ++j) {
-    std::vector<btScalar> delta(size);
-    for (int i = 0; i < size; ++i) delta[i] = inverse_mass(i, j);
-    inertia.correct(delta.data());
-    for (int i = 6; i < size; ++i) EXPECT_EQ(delta[i], inverse_mass(i, j)) << i << ", " << j;
+    std::vector<btScalar> jacobian(size, 0.0), delta(size);
+    jacobian[j] = 1.0;
+    inertia.solve(jacobian.data(), delta.data());
+    for (int i = 6; i < size; ++i)
+      EXPECT_NEAR(delta[i], inverse_mass(i, j), 1e-9 * inverse_mass.cwiseAbs().maxCoeff())
+          << i << ", " << j;
   }
   inertia.end_solve(v_now);  // dv = 0: nothing to damp
   for (int i = 0; i < size; ++i) EXPECT_NEAR(body.getVelocityVector()[i], v_now[i], 1e-15);
@@ -150,6 +154,8 @@ TEST(MujocoJointInertia, RejectsBadJoints) {
   EXPECT_THROW(MujocoJointInertia(body, {{3, 1.0, 0.0}}, 0.002), std::invalid_argument);
   EXPECT_THROW(MujocoJointInertia(body, {{7, -1.0, 0.0}}, 0.002), std::invalid_argument);
   EXPECT_THROW(MujocoJointInertia(body, {{7, 1.0, -1.0}}, 0.002), std::invalid_argument);
+  EXPECT_THROW(MujocoJointInertia(body, {{6 + body.getNumDofs(), 1.0, 0.0}}, 0.002),
+               std::invalid_argument);
 }
 
 TEST(MujocoJointInertia, ExactJointsGiveMujocosSetups) {
