@@ -1,5 +1,6 @@
 # nsr_sim: URDF -> Bullet multibody, the world, end-effector control and the Fetch tasks.
 add_library(nsr_sim
+  collision_dispatcher.cpp
   collision_filter.cpp
   contact_material.cpp
   fetch_env.cpp

@@ -28,6 +28,8 @@ struct FetchTaskConfig {
   Eigen::Vector3d p_WBase{0.6919, 0.7441, 0.0};  // 0.2869 + slide0, 0.2641 + slide1
   // FetchRobotOptions::exact_mujoco_joints.
   bool exact_mujoco_joints = true;
+  // WorldSettings::skip_apart_pairs (the same results bit for bit either way).
+  bool skip_apart_pairs = true;
 
   // The configuration of a task id: FetchReach, FetchPush, FetchPickAndPlace, FetchSlide, each
   // optionally with the suffix "Dense". Throws std::invalid_argument naming the id otherwise.

@@ -25,6 +25,15 @@ namespace {
 // (the corners of a box sliding at 0.1 m/s move 0.2 mm per substep).
 constexpr double kWarmStartMatchDistance_m = 0.002;
 
+// A manifold's place in the solver's order: its two objects (their indices in the world) and,
+// for a compound's manifold, the parts its points are on.
+std::array<int, 4> manifold_order_key(const btPersistentManifold& manifold) {
+  const bool points = manifold.getNumContacts() > 0;
+  return {manifold.getBody0()->getWorldArrayIndex(), manifold.getBody1()->getWorldArrayIndex(),
+          points ? manifold.getContactPoint(0).m_index0 : -1,
+          points ? manifold.getContactPoint(0).m_index1 : -1};
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -160,6 +169,14 @@ btScalar MujocoContactSolver::solveGroupCacheFriendlySetup(
                       contact_body(manifold->getBody1()) != nullptr;
     (ours ? mujoco_manifolds_ : bullet_manifolds_).push_back(manifold);
   }
+  // Our manifolds in an order of their own (the pair's objects, then its parts), not the
+  // dispatcher's, which depends on when each manifold was made: the rows, and so the rounding of
+  // the solve, then depend on the contacts alone (sim/collision_dispatcher skips the narrowphase
+  // of apart pairs, which makes and drops their empty manifolds at other times than Bullet's).
+  std::stable_sort(mujoco_manifolds_.begin(), mujoco_manifolds_.end(),
+                   [](const btPersistentManifold* x, const btPersistentManifold* y) {
+                     return manifold_order_key(*x) < manifold_order_key(*y);
+                   });
   const btScalar result = btMultiBodyConstraintSolver::solveGroupCacheFriendlySetup(
       bodies, numBodies, bullet_manifolds_.data(), static_cast<int>(bullet_manifolds_.size()),
       constraints, numConstraints, infoGlobal, debugDrawer);

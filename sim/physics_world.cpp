@@ -16,6 +16,7 @@
 #include <mutex>
 
 #include "sim/bullet_conversions.h"
+#include "sim/collision_dispatcher.h"
 #include "sim/collision_filter.h"
 #include "sim/mujoco_contact_solver.h"
 
@@ -27,7 +28,7 @@ namespace nsr::sim {
 
 struct BulletWorldParts {
   btDefaultCollisionConfiguration configuration;
-  btCollisionDispatcher dispatcher{&configuration};
+  CollisionDispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
   MujocoContactSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
@@ -74,6 +75,8 @@ PhysicsWorld::PhysicsWorld(const WorldSettings& settings)
   });
 
   btMultiBodyDynamicsWorld& world = parts_->world;
+  parts_->dispatcher.set_contact_solver(&parts_->solver);
+  parts_->dispatcher.set_skip_apart_pairs(settings_.skip_apart_pairs);
   world.setGravity(to_bullet(settings_.gravity_W));
   world.getPairCache()->setOverlapFilterCallback(&parts_->filter);
   btContactSolverInfo& info = world.getSolverInfo();
@@ -263,6 +266,7 @@ void PhysicsWorld::set_mujoco_contact(const btCollisionObject* object, const Con
   parts_->solver.set_contact_body(object, body);
 }
 
+const CollisionDispatcher& PhysicsWorld::collision_dispatcher() const { return parts_->dispatcher; }
 const MujocoContactSolver& PhysicsWorld::contact_solver() const { return parts_->solver; }
 MujocoContactSolver& PhysicsWorld::contact_solver() { return parts_->solver; }
 

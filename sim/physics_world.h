@@ -19,6 +19,7 @@ class btMultiBodyConstraint;
 
 namespace nsr::sim {
 
+class CollisionDispatcher;
 class CollisionFilter;
 class MujocoContactSolver;
 struct ContactBody;
@@ -41,6 +42,9 @@ struct WorldSettings {
   double contact_erp = 0.2;
   // Penetration allowed before contacts push back (m).
   double linear_slop_m = 0.0;
+  // Skip Bullet's narrowphase of a pair while it is proven apart (sim/collision_dispatcher): the
+  // same contacts, and results bit for bit, in less time. false: every pair every substep.
+  bool skip_apart_pairs = true;
 };
 
 // Surface properties of a body (combined between two bodies with the max rule, as MuJoCo).
@@ -118,6 +122,8 @@ class PhysicsWorld {
   // SurfaceProperties that has a mujoco_contact material are registered already.
   void set_mujoco_contact(const btCollisionObject* object, const ContactBody& body);
   // The solver, with the last substep's MuJoCo contact counts.
+  // The narrowphase's dispatcher (its counts of skipped and processed pairs).
+  const CollisionDispatcher& collision_dispatcher() const;
   const MujocoContactSolver& contact_solver() const;
   MujocoContactSolver& contact_solver();
 
