@@ -111,13 +111,14 @@ double separation_lower_bound(const btCollisionObject& a, const btCollisionObjec
 }
 
 // The farthest any point of a collider's shape has moved from pose X0 to X: the origin's
-// displacement plus the rotation angle times the shape's angular motion disc.
-double largest_displacement(const btCollisionObject& object, const btVector3& p0,
-                            const btQuaternion& q0) {
+// displacement plus |(R - R0) r| <= |R - R0|_F |r| for the points r of the shape, |r| at most its
+// angular motion disc.
+double largest_displacement(const btCollisionObject& object, const btTransform& X0) {
   const btTransform& X = object.getWorldTransform();
-  const btQuaternion q = X.getRotation() * q0.inverse();
-  const double angle = 2.0 * std::atan2(btVector3(q.x(), q.y(), q.z()).length(), std::abs(q.w()));
-  return (X.getOrigin() - p0).length() + angle * object.getCollisionShape()->getAngularMotionDisc();
+  double rotation_change2 = 0.0;
+  for (int i = 0; i < 3; ++i) rotation_change2 += (X.getBasis()[i] - X0.getBasis()[i]).length2();
+  return (X.getOrigin() - X0.getOrigin()).length() +
+         std::sqrt(rotation_change2) * object.getCollisionShape()->getAngularMotionDisc();
 }
 
 }  // namespace
@@ -144,8 +145,7 @@ class CollisionDispatcher::ApartPairAlgorithm : public btCollisionAlgorithm {
     const btCollisionObject& a = *wrap_a->getCollisionObject();
     const btCollisionObject& b = *wrap_b->getCollisionObject();
     if (apart_ && dispatcher_.skip_apart_pairs_ &&
-        largest_displacement(a, p0_a_, q0_a_) + largest_displacement(b, p0_b_, q0_b_) <
-            horizon_m_) {
+        largest_displacement(a, X0_a_) + largest_displacement(b, X0_b_) < horizon_m_) {
       ++dispatcher_.skipped_;
       return;  // still apart: Bullet's narrowphase would add nothing
     }
@@ -172,10 +172,8 @@ class CollisionDispatcher::ApartPairAlgorithm : public btCollisionAlgorithm {
       return;
     }
     apart_ = true;
-    p0_a_ = a.getWorldTransform().getOrigin();
-    q0_a_ = a.getWorldTransform().getRotation();
-    p0_b_ = b.getWorldTransform().getOrigin();
-    q0_b_ = b.getWorldTransform().getRotation();
+    X0_a_ = a.getWorldTransform();
+    X0_b_ = b.getWorldTransform();
   }
 
   btScalar calculateTimeOfImpact(btCollisionObject* a, btCollisionObject* b,
@@ -190,11 +188,10 @@ class CollisionDispatcher::ApartPairAlgorithm : public btCollisionAlgorithm {
  private:
   CollisionDispatcher& dispatcher_;
   btCollisionAlgorithm* inner_;
-  bool apart_ = false;      // skipping, while the two stay within horizon_m_ of p0/q0
-  double horizon_m_ = 0.0;  // how far they may move in all before they may touch
-  int cooldown_ = 0;        // substeps before the next measurement of a near pair
-  btVector3 p0_a_, p0_b_;
-  btQuaternion q0_a_, q0_b_;
+  bool apart_ = false;         // skipping, while the two stay within horizon_m_ of p0/q0
+  double horizon_m_ = 0.0;     // how far they may move in all before they may touch
+  int cooldown_ = 0;           // substeps before the next measurement of a near pair
+  btTransform X0_a_, X0_b_;    // the two colliders' poses when the distance was measured
   btManifoldArray manifolds_;  // scratch
 };
 

@@ -62,6 +62,7 @@ MujocoJointInertia::MujocoJointInertia(btMultiBody& multibody, std::vector<Joint
   scratch_dv_ = Eigen::VectorXd::Zero(dofs_);
   scratch_rhs_ = Eigen::VectorXd::Zero(dofs_);
   inverse_ = Eigen::MatrixXd::Zero(dofs_, dofs_);
+  scratch_lower_inverse_.assign(dofs_ * dofs_, 0.0);
   applied_ = Eigen::VectorXd::Zero(6 + dofs_);
 }
 
@@ -158,6 +159,34 @@ void MujocoJointInertia::factor(const Eigen::MatrixXd& matrix, Cholesky& cholesk
   }
 }
 
+void MujocoJointInertia::invert(const Cholesky& cholesky) {
+  // X = L^-1 row by row (each row an independent sweep over the ones above it, which vectorises,
+  // unlike n sequential triangular solves), then (L L^T)^-1 = X^T X as n rank-one updates.
+  const int n = dofs_;
+  const double* L = cholesky.lower.data();
+  double* X = scratch_lower_inverse_.data();
+  for (int i = 0; i < n; ++i) {
+    double* x_i = X + i * n;
+    for (int j = 0; j < n; ++j) x_i[j] = (i == j) ? 1.0 : 0.0;
+    for (int k = 0; k < i; ++k) {
+      const double l = L[i * n + k];
+      const double* x_k = X + k * n;
+      for (int j = 0; j < n; ++j) x_i[j] -= l * x_k[j];
+    }
+    const double scale = cholesky.inverse_diagonal[i];
+    for (int j = 0; j < n; ++j) x_i[j] *= scale;
+  }
+  inverse_.setZero();
+  for (int k = 0; k < n; ++k) {
+    const double* x_k = X + k * n;
+    for (int j = 0; j < n; ++j) {
+      double* column = inverse_.col(j).data();
+      const double x_kj = x_k[j];
+      for (int i = 0; i < n; ++i) column[i] += x_k[i] * x_kj;
+    }
+  }
+}
+
 void MujocoJointInertia::solve_in_place(const Cholesky& cholesky, double* x) const {
   const int n = dofs_;
   const double* L = cholesky.lower.data();
@@ -184,8 +213,7 @@ void MujocoJointInertia::begin_solve(const std::vector<double>& v_start) {
   scratch_matrix_ = mass_;
   scratch_matrix_.diagonal() += armature_;
   factor(scratch_matrix_, factor_);
-  inverse_.setIdentity();
-  for (int j = 0; j < dofs_; ++j) solve_in_place(factor_, inverse_.col(j).data());
+  invert(factor_);
   scratch_matrix_.diagonal() += damping_;
   factor(scratch_matrix_, damped_);
 

@@ -108,6 +108,8 @@ class MujocoJointInertia {
   };
   // Factors the symmetric positive definite `matrix` into `cholesky`.
   void factor(const Eigen::MatrixXd& matrix, Cholesky& cholesky) const;
+  // inverse_ <- (L L^T)^-1.
+  void invert(const Cholesky& cholesky);
   // x <- (L L^T)^-1 x for x of dofs entries.
   void solve_in_place(const Cholesky& cholesky, double* x) const;
 
@@ -118,10 +120,11 @@ class MujocoJointInertia {
   // over the row's nonzero entries (a joint limit's one, a base contact's three), without the
   // sequential triangular solves.
   Eigen::MatrixXd inverse_;
-  Cholesky damped_;              // of M + A + h D
-  Eigen::VectorXd scratch_dv_;   // dofs
-  Eigen::VectorXd scratch_rhs_;  // dofs
-  Eigen::VectorXd applied_;      // a velocity change (6 + dofs)
+  std::vector<double> scratch_lower_inverse_;  // L^-1 (row-major, dofs square)
+  Cholesky damped_;                            // of M + A + h D
+  Eigen::VectorXd scratch_dv_;                 // dofs
+  Eigen::VectorXd scratch_rhs_;                // dofs
+  Eigen::VectorXd applied_;                    // a velocity change (6 + dofs)
 };
 
 }  // namespace nsr::sim
