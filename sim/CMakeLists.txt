@@ -11,6 +11,7 @@ add_library(nsr_sim
   joint_spring_damper_constraint.cpp
   mesh_library.cpp
   mujoco_contact_solver.cpp
+  mujoco_contact_solver_iteration.cpp
   mujoco_joint_inertia.cpp
   physics_world.cpp
   pick_and_place_policy.cpp
@@ -38,5 +39,7 @@ target_include_directories(nsr_sim PRIVATE ${urdfdom_INCLUDE_DIRS})
 # VectorEnv's worker threads.
 target_link_libraries(nsr_sim PUBLIC Threads::Threads)
 # RobotRowConstraint::fill_robot_row sums as Bullet's fillMultiBodyConstraint (built without FMA)
-# does, so that the default model's rows stay bit-identical to Bullet's own.
-set_source_files_properties(robot_row_constraint.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# does, and MujocoContactSolver's sweep as its resolveSingleConstraintRowGeneric, so that both stay
+# bit-identical to Bullet's own.
+set_source_files_properties(robot_row_constraint.cpp mujoco_contact_solver_iteration.cpp
+                            PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -129,6 +129,10 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   // The multibody's joint inertia while a solve is under way, or nullptr.
   const MujocoJointInertia* active_joint_inertia(const btMultiBody* multibody) const;
 
+  // ------------------------------------------------------------------ for tests
+  // Sweeps the rows with Bullet's own solveSingleIteration instead (the same results bit for bit).
+  void use_bullet_sweep(bool use) { bullet_sweep_ = use; }
+
   // ------------------------------------------------------------------ the last substep
   // Number of MuJoCo contact points and of their pyramid-edge rows.
   int mujoco_contact_count() const { return static_cast<int>(previous_contacts_.size()); }
@@ -152,6 +156,14 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
                                         btTypedConstraint** constraints, int numConstraints,
                                         const btContactSolverInfo& infoGlobal,
                                         btIDebugDraw* debugDrawer) override;
+  // One sequential-impulse sweep over the rows, in Bullet's order and with Bullet's arithmetic
+  // (the same results bit for bit), but with each multibody row's loops over its moving dofs
+  // only (a fixed base's six entries are 0) and fused (sim/mujoco_contact_solver_iteration.cpp).
+  btScalar solveSingleIteration(int iteration, btCollisionObject** bodies, int numBodies,
+                                btPersistentManifold** manifoldPtr, int numManifolds,
+                                btTypedConstraint** constraints, int numConstraints,
+                                const btContactSolverInfo& infoGlobal,
+                                btIDebugDraw* debugDrawer) override;
   // Keeps our rows' impulses for the next substep's warm start, then Bullet's finish for its own
   // rows only: ours need no write-back (their impulses are already in the bodies' velocities).
   btScalar solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int numBodies,
@@ -212,6 +224,9 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   // One side of such a row; returns the change of the side's J M^-1 J^T.
   double correct_row_side(btMultiBodySolverConstraint& row, btMultiBody* multibody,
                           int jacobian_index, int velocity_index);
+  // Bullet's resolveSingleConstraintRowGeneric, operation for operation, over the moving dofs of
+  // a multibody side; returns the row's velocity change.
+  btScalar resolve_row(btMultiBodySolverConstraint& row);
   // The previous substep's record of the same contact point, or nullptr.
   const ContactRecord* previous_contact(const ContactRecord& contact) const;
   // Starts a row from an impulse: applies its velocity change to both sides.
@@ -230,6 +245,7 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   std::unordered_map<const btMultiBody*, std::vector<double>> start_velocities_;
   std::vector<btPersistentManifold*> bullet_manifolds_;  // scratch: the manifolds Bullet solves
   std::vector<btPersistentManifold*> mujoco_manifolds_;  // scratch: ours
+  bool bullet_sweep_ = false;                            // use_bullet_sweep
   int bullet_normal_row_count_ = 0;      // Bullet's contact rows, before ours in the same array
   std::vector<ContactRecord> contacts_;  // this substep's
   std::vector<ContactRecord> previous_contacts_;  // the last finished substep's

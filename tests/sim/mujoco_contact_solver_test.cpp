@@ -8,10 +8,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <memory>
+#include <random>
+#include <vector>
 
 #include "sim/fetch_env.h"
+#include "sim/physics_world.h"
 
 namespace nsr::sim {
 namespace {
@@ -183,6 +187,40 @@ TEST(MujocoContacts, CubeSlidesToRestWithItsFriction) {
   EXPECT_NEAR(x1 - x0, 0.5 * 0.5 / (2 * 9.81), 0.004);
   EXPECT_LT(std::abs(x2 - x1), 0.001);
   EXPECT_NEAR(cube.getWorldTransform().getOrigin().z(), 0.4247, 0.0003);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The sweep over the rows
+// ---------------------------------------------------------------------------------------------
+
+TEST(MujocoContactSolver, SweepIsBulletsBitForBit) {
+  // The solver's own sweep (each multibody row over its moving dofs only) against Bullet's
+  // solveSingleIteration, from the same state on: random actions with the fingers on the table
+  // and the object struck, in every task and both arm models.
+  for (const bool exact : {true, false}) {
+    for (const char* task : {"FetchReach", "FetchPush", "FetchPickAndPlace", "FetchSlide"}) {
+      std::vector<double> observations[2];
+      for (int run = 0; run < 2; ++run) {
+        FetchTaskConfig config = FetchTaskConfig::from_id(task);
+        config.exact_mujoco_joints = exact;
+        FetchEnv env(config);
+        env.world().contact_solver().use_bullet_sweep(run == 1);
+        env.reset(std::uint64_t{3});
+        std::mt19937_64 rng(5);
+        std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+        for (int step = 0; step < 40; ++step) {
+          const Eigen::Vector4d action(uniform(rng), uniform(rng), uniform(rng), uniform(rng));
+          const Eigen::VectorXd& o = env.step(action).observation.observation;
+          observations[run].insert(observations[run].end(), o.data(), o.data() + o.size());
+        }
+      }
+      ASSERT_EQ(observations[0].size(), observations[1].size());
+      EXPECT_EQ(std::memcmp(observations[0].data(), observations[1].data(),
+                            observations[0].size() * sizeof(double)),
+                0)
+          << task << (exact ? " (exact)" : " (approximate)");
+    }
+  }
 }
 
 }  // namespace
