@@ -12,8 +12,10 @@ add_library(nsr_sim
   mesh_library.cpp
   mujoco_contact_solver.cpp
   mujoco_contact_solver_iteration.cpp
+  mujoco_contact_solver_newton.cpp
   mujoco_joint_inertia.cpp
   physics_world.cpp
+  primal_newton_solver.cpp
   pick_and_place_policy.cpp
   push_policy.cpp
   robot_row_constraint.cpp

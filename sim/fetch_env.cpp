@@ -120,6 +120,7 @@ void FetchEnv::build_scene(const std::string& urdf_path) {
   WorldSettings settings;
   settings.timestep_s = kTimestep_s;
   settings.skip_apart_pairs = config_.skip_apart_pairs;
+  settings.newton_solver = config_.newton_solver;
   world_ = std::make_unique<PhysicsWorld>(settings);
   // Every contact is MuJoCo's soft pyramid (sim/mujoco_contact_solver.h); the floor, table and
   // object have MuJoCo's default solref/solimp and their MJCF friction.

@@ -30,6 +30,9 @@ struct FetchTaskConfig {
   bool exact_mujoco_joints = true;
   // WorldSettings::skip_apart_pairs (the same results bit for bit either way).
   bool skip_apart_pairs = true;
+  // WorldSettings::newton_solver (with exact_mujoco_joints; the approximation is always solved by
+  // sequential impulses).
+  bool newton_solver = true;
 
   // The configuration of a task id: FetchReach, FetchPush, FetchPickAndPlace, FetchSlide, each
   // optionally with the suffix "Dense". Throws std::invalid_argument naming the id otherwise.

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "sim/contact_material.h"
+#include "sim/primal_newton_solver.h"
 
 class btCollisionObject;
 class btMultiBody;
@@ -129,8 +130,16 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   // The multibody's joint inertia while a solve is under way, or nullptr.
   const MujocoJointInertia* active_joint_inertia(const btMultiBody* multibody) const;
 
-  // ------------------------------------------------------------------ for tests
-  // Sweeps the rows with Bullet's own solveSingleIteration instead (the same results bit for bit).
+  // ------------------------------------------------------------------ the solve
+  // Solves all rows of a substep together by MuJoCo's Newton method (sim/primal_newton_solver)
+  // instead of Bullet's sequential-impulse sweeps, where every row is one it can take (soft rows
+  // on multibodies with a MujocoJointInertia and on rigid bodies). Off by default.
+  void set_newton_solver(bool on) { newton_solver_ = on; }
+  // Substeps solved by Newton's method and the Newton iterations they took (since construction).
+  long newton_substeps() const { return newton_substeps_; }
+  long newton_iterations() const { return newton_iterations_; }
+  // Sweeps the rows with Bullet's own solveSingleIteration instead (the same results bit for bit;
+  // for tests).
   void use_bullet_sweep(bool use) { bullet_sweep_ = use; }
 
   // ------------------------------------------------------------------ the last substep
@@ -164,6 +173,13 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
                                 btTypedConstraint** constraints, int numConstraints,
                                 const btContactSolverInfo& infoGlobal,
                                 btIDebugDraw* debugDrawer) override;
+  // With the Newton solver on and every row one it can take: all rows solved together
+  // (sim/primal_newton_solver, mujoco_contact_solver_newton.cpp); else Bullet's sweeps.
+  btScalar solveGroupCacheFriendlyIterations(btCollisionObject** bodies, int numBodies,
+                                             btPersistentManifold** manifoldPtr, int numManifolds,
+                                             btTypedConstraint** constraints, int numConstraints,
+                                             const btContactSolverInfo& infoGlobal,
+                                             btIDebugDraw* debugDrawer) override;
   // Keeps our rows' impulses for the next substep's warm start, then Bullet's finish for its own
   // rows only: ours need no write-back (their impulses are already in the bodies' velocities).
   btScalar solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int numBodies,
@@ -227,6 +243,9 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   // Bullet's resolveSingleConstraintRowGeneric, operation for operation, over the moving dofs of
   // a multibody side; returns the row's velocity change.
   btScalar resolve_row(btMultiBodySolverConstraint& row);
+  // Poses this substep's rows to newton_ and solves them; false (nothing changed) where a row
+  // or a body is not one it can take.
+  bool solve_by_newton();
   // The previous substep's record of the same contact point, or nullptr.
   const ContactRecord* previous_contact(const ContactRecord& contact) const;
   // Starts a row from an impulse: applies its velocity change to both sides.
@@ -246,6 +265,20 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   std::vector<btPersistentManifold*> bullet_manifolds_;  // scratch: the manifolds Bullet solves
   std::vector<btPersistentManifold*> mujoco_manifolds_;  // scratch: ours
   bool bullet_sweep_ = false;                            // use_bullet_sweep
+  bool newton_solver_ = false;                           // set_newton_solver
+  long newton_substeps_ = 0;
+  long newton_iterations_ = 0;
+  PrimalNewtonSolver newton_;
+  // The Newton problem's dofs: a multibody's moving dofs or a rigid body's six, from an offset.
+  struct NewtonBody {
+    btMultiBody* multibody = nullptr;
+    int solver_body = -1;
+    int offset = 0;
+  };
+  std::vector<NewtonBody> newton_bodies_;
+  Eigen::VectorXd newton_start_;  // the velocity change at the start (warm start)
+  Eigen::VectorXd newton_x_;
+  std::vector<btMultiBodySolverConstraint*> newton_rows_;
   int bullet_normal_row_count_ = 0;      // Bullet's contact rows, before ours in the same array
   std::vector<ContactRecord> contacts_;  // this substep's
   std::vector<ContactRecord> previous_contacts_;  // the last finished substep's

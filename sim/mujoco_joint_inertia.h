@@ -71,9 +71,11 @@ class MujocoJointInertia {
   // velocity change through MuJoCo's implicit damping.
   void end_solve(const std::vector<double>& v_start);
 
-  // ------------------------------------------------------------------ for tests
+  // ------------------------------------------------------------------ the inertia
   // The joint-space inertia M (dofs square, without the armature) of the last begin_solve.
   const Eigen::MatrixXd& mass_matrix() const { return mass_; }
+  // The armature A per dof (the diagonal MuJoCo adds to M).
+  const Eigen::VectorXd& armature() const { return armature_; }
 
  private:
   // M (the composite-rigid-body algorithm) from the kinematics of update_kinematics.

@@ -77,6 +77,7 @@ PhysicsWorld::PhysicsWorld(const WorldSettings& settings)
   btMultiBodyDynamicsWorld& world = parts_->world;
   parts_->dispatcher.set_contact_solver(&parts_->solver);
   parts_->dispatcher.set_skip_apart_pairs(settings_.skip_apart_pairs);
+  parts_->solver.set_newton_solver(settings_.newton_solver);
   world.setGravity(to_bullet(settings_.gravity_W));
   world.getPairCache()->setOverlapFilterCallback(&parts_->filter);
   btContactSolverInfo& info = world.getSolverInfo();

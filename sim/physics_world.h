@@ -33,6 +33,11 @@ struct BulletWorldParts;
 struct WorldSettings {
   Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};  // m/s^2
   double timestep_s = 0.002;                   // one physics substep
+  // Solve each substep's rows by MuJoCo's Newton method (sim/primal_newton_solver) where every
+  // row and body is one it can take (a multibody with MuJoCo's joint inertia, free rigid bodies,
+  // no Bullet contacts): converged, as MuJoCo's; elsewhere, and when false, Bullet's
+  // sequential-impulse sweeps.
+  bool newton_solver = true;
   // Sequential-impulse iterations per substep (docs/physics.md).
   int solver_iterations = 10;
   // Start the robot's constraint rows (weld, servos, limits) from the previous substep's

@@ -194,15 +194,16 @@ TEST(MujocoContacts, CubeSlidesToRestWithItsFriction) {
 // ---------------------------------------------------------------------------------------------
 
 TEST(MujocoContactSolver, SweepIsBulletsBitForBit) {
-  // The solver's own sweep (each multibody row over its moving dofs only) against Bullet's
-  // solveSingleIteration, from the same state on: random actions with the fingers on the table
-  // and the object struck, in every task and both arm models.
+  // The solver's own sweep (each multibody row over its moving dofs only; the Newton solver off)
+  // against Bullet's solveSingleIteration, from the same state on: random actions with the
+  // fingers on the table and the object struck, in every task and both arm models.
   for (const bool exact : {true, false}) {
     for (const char* task : {"FetchReach", "FetchPush", "FetchPickAndPlace", "FetchSlide"}) {
       std::vector<double> observations[2];
       for (int run = 0; run < 2; ++run) {
         FetchTaskConfig config = FetchTaskConfig::from_id(task);
         config.exact_mujoco_joints = exact;
+        config.newton_solver = false;
         FetchEnv env(config);
         env.world().contact_solver().use_bullet_sweep(run == 1);
         env.reset(std::uint64_t{3});

@@ -161,7 +161,8 @@ TEST(MujocoJointInertia, RejectsBadJoints) {
 TEST(MujocoJointInertia, ExactJointsGiveMujocosSetups) {
   // initial_gripper_xpos of MuJoCo 2.2.2 (reference-numbers.md 3.1). With the armature as link
   // inertia and the rotation-vector weld the Push and Slide setups end 5.0 and 6.1 mm from it.
-  // The exact model, measured: Push 0.47, Slide 0.63, Reach and PickAndPlace 0.10 mm. Without
+  // The exact model, measured: Push 0.24, Slide 0.30, Reach and PickAndPlace 0.10 mm (with
+  // sequential impulses instead of the Newton solve 0.47 and 0.63 mm). Without
   // the base's slides (a fixed base) Push and Slide ended 3.1 and 2.9 mm off: MuJoCo's solver
   // finds the weld's forces with the base free as far as its floor contacts let it, which also
   // MuJoCo with a fixed base does not (fetch_mj with the slides' armature at 1e12: Push
@@ -178,7 +179,7 @@ TEST(MujocoJointInertia, ExactJointsGiveMujocosSetups) {
     FetchEnv env(config);
     const double error = (env.initial_gripper_position() - reference).norm();
     std::cout << task << " exact setup: " << 1000 * error << " mm from MuJoCo's\n";
-    EXPECT_LT(error, task == "FetchPush" || task == "FetchSlide" ? 0.0008 : 0.0003) << task;
+    EXPECT_LT(error, task == "FetchPush" || task == "FetchSlide" ? 0.0004 : 0.00015) << task;
   }
 }
 

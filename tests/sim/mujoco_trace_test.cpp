@@ -212,36 +212,34 @@ struct TraceCase {
 const std::vector<TraceCase> kTraces = {
     {"reach_demo",
      "FetchReach",
-     {0.001, 0.002, 0.015},
-     "free space: 0.45 mm on average, 0.49 mm at worst"},
+     {0.0003, 0.0003, 0.015},
+     "free space: 0.10 mm on average and at worst (0.45 mm with 10 sequential-impulse sweeps "
+     "instead of the Newton solve)"},
     {"push_demo",
      "FetchPush",
-     {0.001, 0.0015, 0.004},
-     "0.45 mm mean, 0.52 mm at worst: the setup leaves the grip 0.4 mm from MuJoCo's; the block "
-     "ends 3.4 mm off, turned at the strike, which the order of the solver's rows moves by mm "
-     "(1.3 mm in the dispatcher's order of earlier builds)"},
+     {0.0005, 0.0005, 0.003},
+     "0.24 mm mean, 0.28 mm at worst, block 1.5 mm: the setup leaves the grip 0.4 mm from "
+     "MuJoCo's"},
     {"slide_demo_b",
      "FetchSlide",
-     {0.005, 0.015, 0.1},
-     "1.1 mm mean, 3.8 mm at worst; the puck ends 77 mm off: the fingers' kick at the launch "
-     "decides it, so that rounding alone moves it (71 mm before a change of the order of one "
-     "sum) and the order of the solver's rows by tens of mm (6 and 19 mm in the dispatcher's "
-     "order of earlier builds; MuJoCo's own model variants put it 5-69 mm from MuJoCo's, "
-     "docs/physics.md). Held to ending on the table's far half, where MuJoCo's does"},
+     {0.001, 0.001, 0.035},
+     "0.37 mm mean, 0.50 mm at worst; the puck ends 23 mm off: the fingers' kick at the launch "
+     "decides it (with sequential impulses the rows' order alone moved it by tens of mm; "
+     "MuJoCo's own model variants put it 5-69 mm from MuJoCo's, docs/physics.md)"},
     {"reach_random_301",
      "FetchReach",
-     {0.005, 0.015, 0.015},
+     {0.002, 0.005, 0.015},
      "uniform random actions, fingers on and off the table, shoulder_lift past its limit as far "
-     "as MuJoCo's soft limit lets it: 1.3 mm mean, 3.2 mm at worst (10.4 and 18.3 mm with rigid "
+     "as MuJoCo's soft limit lets it: 0.62 mm mean, 3.1 mm at worst (10.4 and 18.3 mm with rigid "
      "contacts and hard limits)"},
     {"push_random_302",
      "FetchPush",
-     {0.005, 0.015, 0.035},
-     "4.2 mm mean, 7.3 mm at worst; the block, struck by the fingers, ends 29 mm off"},
+     {0.005, 0.01, 0.035},
+     "3.5 mm mean, 5.9 mm at worst; the block, struck by the fingers, ends 27 mm off"},
     {"pick_random_303",
      "FetchPickAndPlace",
-     {0.005, 0.015, 0.015},
-     "2.9 mm mean, 6.4 mm at worst, at the edge of the workspace: shoulder_lift past its limit as "
+     {0.005, 0.01, 0.015},
+     "3.2 mm mean, 6.5 mm at worst, at the edge of the workspace: shoulder_lift past its limit as "
      "far as MuJoCo's soft limit lets it (12.3 and 22.7 mm with a hard limit)"},
 };
 

@@ -1,0 +1,113 @@
+// MuJoCo's Newton solver for soft rows (sim/primal_newton_solver): its minimiser satisfies every
+// row's law and the momentum balance, and equals what sequential impulses reach after many sweeps.
+
+#include "sim/primal_newton_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace nsr::sim {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// A random problem: n dofs, r rows (a third bilateral, the rest unilateral impulses >= 0, one
+// bounded on both sides), with M symmetric positive definite.
+PrimalNewtonSolver random_problem(int n, int r, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  PrimalNewtonSolver problem;
+  problem.resize(n, r);
+  Eigen::MatrixXd B(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) B(i, j) = normal(rng);
+  problem.mass = B * B.transpose() + n * Eigen::MatrixXd::Identity(n, n);
+  for (int i = 0; i < r; ++i) {
+    for (int j = 0; j < n; ++j) problem.jacobian(i, j) = normal(rng);
+    problem.target[i] = normal(rng);
+    problem.stiffness[i] = std::exp(2.0 * normal(rng));  // stiff and soft rows
+    problem.lower[i] = i % 3 == 0 ? -kInfinity : 0.0;
+    problem.upper[i] = i == 1 ? 0.3 : kInfinity;
+  }
+  return problem;
+}
+
+// The optimality conditions: lambda = clamp(D (b - J x)) and M x = J^T lambda.
+void expect_optimal(const PrimalNewtonSolver& p, const Eigen::VectorXd& x, double tolerance) {
+  const Eigen::VectorXd y = p.jacobian * x;
+  for (int i = 0; i < p.rows(); ++i) {
+    const double lambda = std::clamp(p.stiffness[i] * (p.target[i] - y[i]), p.lower[i], p.upper[i]);
+    EXPECT_NEAR(p.impulses()[i], lambda, tolerance) << "row " << i;
+  }
+  const Eigen::VectorXd balance = p.mass * x - p.jacobian.transpose() * p.impulses();
+  EXPECT_LT(balance.norm(), tolerance * (1.0 + (p.mass * x).norm()));
+}
+
+TEST(PrimalNewtonSolver, BilateralRowsAreOneLinearSolve) {
+  // Without bounds the cost is quadratic: (M + J^T D J) x = J^T D b, reached in one step.
+  PrimalNewtonSolver problem = random_problem(7, 5, 1);
+  problem.lower.setConstant(-kInfinity);
+  problem.upper.setConstant(kInfinity);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(7);
+  const int iterations = problem.solve(x);
+  const Eigen::MatrixXd H = problem.mass + problem.jacobian.transpose() *
+                                               problem.stiffness.asDiagonal() * problem.jacobian;
+  const Eigen::VectorXd want = H.ldlt().solve(problem.jacobian.transpose() *
+                                              problem.stiffness.asDiagonal() * problem.target);
+  EXPECT_LT((x - want).norm(), 1e-12 * want.norm());
+  EXPECT_LE(iterations, 2);
+}
+
+TEST(PrimalNewtonSolver, MinimiserSatisfiesEveryRowAndTheBalance) {
+  for (unsigned seed = 0; seed < 20; ++seed) {
+    PrimalNewtonSolver problem = random_problem(19, 40, seed);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(19);
+    const int iterations = problem.solve(x, 50);
+    EXPECT_LT(iterations, 50) << "seed " << seed;
+    expect_optimal(problem, x, 1e-9);
+    // A unilateral row pulls nowhere, and the bounded one stays within its bound.
+    for (int i = 0; i < problem.rows(); ++i) {
+      EXPECT_GE(problem.impulses()[i], problem.lower[i]);
+      EXPECT_LE(problem.impulses()[i], problem.upper[i]);
+    }
+  }
+}
+
+TEST(PrimalNewtonSolver, AgreesWithConvergedSequentialImpulses) {
+  // Projected Gauss-Seidel on the same rows, (A + R) lambda = b - J x_free with A = J M^-1 J^T,
+  // swept until it stops changing: the impulses and velocities Newton's method finds.
+  PrimalNewtonSolver problem = random_problem(10, 12, 7);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(10);
+  problem.solve(x);
+  const Eigen::MatrixXd inverse_mass = problem.mass.inverse();
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(12), v = Eigen::VectorXd::Zero(10);
+  for (int sweep = 0; sweep < 20000; ++sweep)
+    for (int i = 0; i < 12; ++i) {
+      const Eigen::VectorXd response = inverse_mass * problem.jacobian.row(i).transpose();
+      const double A = problem.jacobian.row(i).dot(response);
+      const double R = 1.0 / problem.stiffness[i];
+      const double delta =
+          (problem.target[i] - problem.jacobian.row(i).dot(v) - R * lambda[i]) / (A + R);
+      const double next = std::clamp(lambda[i] + delta, problem.lower[i], problem.upper[i]);
+      v += response * (next - lambda[i]);
+      lambda[i] = next;
+    }
+  EXPECT_LT((v - x).norm(), 1e-8 * (1.0 + x.norm()));
+  EXPECT_LT((lambda - problem.impulses()).norm(), 1e-8 * (1.0 + lambda.norm()));
+}
+
+TEST(PrimalNewtonSolver, StartsFromAWarmStart) {
+  // From the minimiser it stays there, in one iteration.
+  PrimalNewtonSolver problem = random_problem(12, 20, 3);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(12);
+  problem.solve(x);
+  Eigen::VectorXd again = x;
+  EXPECT_LE(problem.solve(again), 1);
+  EXPECT_LT((again - x).norm(), 1e-12 * (1.0 + x.norm()));
+}
+
+}  // namespace
+}  // namespace nsr::sim
