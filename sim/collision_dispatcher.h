@@ -9,10 +9,11 @@
 // - A pair that is apart (most of the robot's self-collision pairs, the arm above the table): its
 //   distance d is measured once (GJK over the two colliders' convex parts), and until the two
 //   colliders have moved by more than d less Bullet's contact-breaking threshold (any point of
-//   either shape: |dp| + angle x its angular motion disc), Bullet's narrowphase could add no point
-//   to the pair's manifolds, which are empty: it is not run. A pair that comes within the
+//   either shape: |dp| + |R - R0|_F x its angular motion disc), Bullet's narrowphase could add no
+//   point to the pair's manifolds, which are empty: it is not run. A pair that comes within the
 //   threshold runs Bullet's narrowphase as before.
-// Per substep this is about a third of a Fetch task's collision detection time.
+// In the Fetch tasks 85-98 % of the narrowphase calls are skipped (a Reach step takes 27 % less
+// time); the results are the same bit for bit (tests/sim/collision_dispatcher_test).
 
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 

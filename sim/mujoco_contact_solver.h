@@ -133,7 +133,8 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   // ------------------------------------------------------------------ the solve
   // Solves all rows of a substep together by MuJoCo's Newton method (sim/primal_newton_solver)
   // instead of Bullet's sequential-impulse sweeps, where every row is one it can take (soft rows
-  // on multibodies with a MujocoJointInertia and on rigid bodies). Off by default.
+  // on multibodies with a MujocoJointInertia and on free rigid bodies). Off until set; a
+  // PhysicsWorld sets it from WorldSettings::newton_solver (on by default).
   void set_newton_solver(bool on) { newton_solver_ = on; }
   // Substeps solved by Newton's method and the Newton iterations they took (since construction).
   long newton_substeps() const { return newton_substeps_; }
@@ -277,8 +278,8 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   };
   std::vector<NewtonBody> newton_bodies_;
   Eigen::VectorXd newton_start_;  // the velocity change at the start (warm start)
-  Eigen::VectorXd newton_x_;
-  std::vector<btMultiBodySolverConstraint*> newton_rows_;
+  Eigen::VectorXd newton_x_;      // and the solve's
+  std::vector<btMultiBodySolverConstraint*> newton_rows_;  // the rows posed (not disabled)
   int bullet_normal_row_count_ = 0;      // Bullet's contact rows, before ours in the same array
   std::vector<ContactRecord> contacts_;  // this substep's
   std::vector<ContactRecord> previous_contacts_;  // the last finished substep's
