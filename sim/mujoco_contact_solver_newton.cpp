@@ -123,7 +123,7 @@ bool MujocoContactSolver::solve_by_newton() {
   }
   // The rows: J over the dofs (a multibody side's moving entries, a rigid side's linear and
   // angular parts), b = rhs / jacDiagABInv (the wanted J x), D = 1 / R = jacDiagABInv / cfm.
-  newton_.jacobian.setZero();
+  newton_.jacobian.topRows(r).setZero();
   const auto body_index = [&](btMultiBody* multibody, int solver_body) {
     for (int b = 0; b < static_cast<int>(newton_bodies_.size()); ++b)
       if (multibody != nullptr ? newton_bodies_[b].multibody == multibody

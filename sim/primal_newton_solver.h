@@ -19,22 +19,24 @@ namespace nsr::sim {
 
 class PrimalNewtonSolver {
  public:
-  // The problem: n dofs, r rows. Sizes are set by resize(); the arrays are then filled in place.
+  // The problem: n dofs, r rows. resize() sets the sizes; the arrays' first r rows are then
+  // filled in place. The row arrays only grow (to at least r rows), so that a problem whose row
+  // count changes from one substep to the next allocates nothing once it has had its largest.
   void resize(int dofs, int rows);
-  int dofs() const { return static_cast<int>(mass.rows()); }
-  int rows() const { return static_cast<int>(jacobian.rows()); }
+  int dofs() const { return dofs_; }
+  int rows() const { return rows_; }
 
   Eigen::MatrixXd mass;       // M (n x n, symmetric positive definite)
-  Eigen::MatrixXd jacobian;   // J (r x n)
-  Eigen::VectorXd target;     // b (r)
-  Eigen::VectorXd stiffness;  // D = 1 / R (r, > 0)
-  Eigen::VectorXd lower;      // impulse bounds (r; -inf / 0 / +inf as the row is)
+  Eigen::MatrixXd jacobian;   // J (its first r rows; n columns)
+  Eigen::VectorXd target;     // b (first r)
+  Eigen::VectorXd stiffness;  // D = 1 / R (first r, > 0)
+  Eigen::VectorXd lower;      // impulse bounds (first r; -inf / 0 / +inf as the row is)
   Eigen::VectorXd upper;
 
   // Minimises f from x (the start, e.g. the warm-started velocity change; overwritten with the
   // minimiser). Returns the Newton iterations taken (at most max_iterations).
   int solve(Eigen::VectorXd& x, int max_iterations = 20);
-  // The rows' impulses lambda at the last solve's x (r).
+  // The rows' impulses lambda at the last solve's x (the first r entries).
   const Eigen::VectorXd& impulses() const { return impulses_; }
 
  private:
@@ -42,6 +44,8 @@ class PrimalNewtonSolver {
   void row_impulses(const Eigen::VectorXd& y, Eigen::VectorXd& lambda,
                     Eigen::VectorXd& active) const;
 
+  int dofs_ = 0;
+  int rows_ = 0;
   Eigen::VectorXd impulses_;
   Eigen::VectorXd active_;        // 1 where a row is inside its bounds, else 0
   Eigen::VectorXd row_velocity_;  // J x

@@ -109,5 +109,28 @@ TEST(PrimalNewtonSolver, StartsFromAWarmStart) {
   EXPECT_LT((again - x).norm(), 1e-12 * (1.0 + x.norm()));
 }
 
+TEST(PrimalNewtonSolver, FewerRowsAfterMoreReuseTheStorage) {
+  // As from one substep to the next: a problem of 40 rows, then one of 9 in the same solver,
+  // solved as by a fresh one (the rows beyond the 9 are not read).
+  PrimalNewtonSolver reused = random_problem(8, 40, 11);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(8);
+  reused.solve(x);
+  const PrimalNewtonSolver small = random_problem(8, 9, 12);
+  reused.resize(8, 9);
+  reused.mass = small.mass;
+  reused.jacobian.topRows(9) = small.jacobian;
+  reused.target.head(9) = small.target;
+  reused.stiffness.head(9) = small.stiffness;
+  reused.lower.head(9) = small.lower;
+  reused.upper.head(9) = small.upper;
+  PrimalNewtonSolver fresh = small;
+  Eigen::VectorXd x_reused = Eigen::VectorXd::Zero(8), x_fresh = Eigen::VectorXd::Zero(8);
+  reused.solve(x_reused);
+  fresh.solve(x_fresh);
+  EXPECT_EQ(reused.rows(), 9);
+  EXPECT_LT((x_reused - x_fresh).norm(), 1e-14 * (1.0 + x_fresh.norm()));
+  EXPECT_LT((reused.impulses().head(9) - fresh.impulses().head(9)).norm(), 1e-12);
+}
+
 }  // namespace
 }  // namespace nsr::sim
