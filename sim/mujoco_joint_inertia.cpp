@@ -4,19 +4,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/bullet_conversions.h"
+
 namespace nsr::sim {
-namespace {
-
-Eigen::Vector3d to_eigen(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
-
-Eigen::Matrix3d to_eigen(const btMatrix3x3& m) {
-  Eigen::Matrix3d result;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) result(i, j) = m[i][j];
-  return result;
-}
-
-}  // namespace
 
 MujocoJointInertia::MujocoJointInertia(btMultiBody& multibody, std::vector<Joint> joints,
                                        double timestep_s)
