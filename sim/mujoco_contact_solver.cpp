@@ -591,18 +591,4 @@ void MujocoContactSolver::warm_start_row(btMultiBodySolverConstraint& row, doubl
                      row.m_contactNormal2, row.m_angularComponentB, impulse);
 }
 
-void MujocoContactSolver::apply_side_impulse(btMultiBody* multibody, int jacobian_index,
-                                             int velocity_index, int solver_body,
-                                             const btVector3& linear,
-                                             const btVector3& angular_component, double impulse) {
-  if (multibody != nullptr) {
-    btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
-    multibody->applyDeltaVeeMultiDof2(delta, impulse);
-    applyDeltaVee(delta, impulse, velocity_index, multibody->getNumDofs() + 6);
-  } else if (solver_body >= 0) {
-    btSolverBody& body = m_tmpSolverBodyPool[solver_body];
-    body.internalApplyImpulse(linear * body.internalGetInvMass(), angular_component, impulse);
-  }
-}
-
 }  // namespace nsr::sim

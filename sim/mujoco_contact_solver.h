@@ -251,10 +251,21 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   const ContactRecord* previous_contact(const ContactRecord& contact) const;
   // Starts a row from an impulse: applies its velocity change to both sides.
   void warm_start_row(btMultiBodySolverConstraint& row, double impulse);
-  // Applies a row's impulse to one of its sides (a multibody link, or a solver body).
+  // A row's velocity change J dv on one of its sides (a multibody link: over its moving dofs; or
+  // a solver body), as Bullet's resolveSingleConstraintRowGeneric sums it
+  // (mujoco_contact_solver_iteration.cpp).
+  btScalar side_velocity(const btMultiBody* multibody, int jacobian_index, int velocity_index,
+                         int solver_body, const btVector3& linear, const btVector3& relpos_cross);
+  // Applies a row's impulse to one of its sides: a multibody's solver velocity change and its
+  // pending one (over its moving dofs), or a solver body's, as Bullet does.
   void apply_side_impulse(btMultiBody* multibody, int jacobian_index, int velocity_index,
                           int solver_body, const btVector3& linear,
                           const btVector3& angular_component, double impulse);
+  // The multibody's pending velocity change, which Bullet's applyDeltaVeeMultiDof2 adds to and
+  // the world adds to its velocities after the solve (Bullet gives it out read-only).
+  static btScalar* pending_velocity_change(btMultiBody& multibody) {
+    return const_cast<btScalar*>(multibody.getDeltaVelocityVector());
+  }
 
   std::unordered_map<const btCollisionObject*, ContactBody> contact_bodies_;
   std::vector<MujocoJointInertia*> joint_inertias_;

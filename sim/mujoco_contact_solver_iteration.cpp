@@ -1,62 +1,62 @@
-// MujocoContactSolver's sweep over the rows (the rest of the class is in
-// mujoco_contact_solver.cpp). In a file of its own because it is compiled, like Bullet, without
-// contracted multiply-adds
-// (-ffp-contract=off, sim/CMakeLists.txt): its arithmetic is Bullet's
-// resolveSingleConstraintRowGeneric's operation for operation, so the solve is Bullet's bit for
-// bit.
+// MujocoContactSolver's sweep over the rows and its rows' impulses (the rest of the class is in
+// mujoco_contact_solver.cpp and mujoco_contact_solver_newton.cpp). In a file of its own because
+// it is compiled, like Bullet, without contracted multiply-adds (-ffp-contract=off,
+// sim/CMakeLists.txt): its arithmetic is Bullet's resolveSingleConstraintRowGeneric's operation
+// for operation, so the sweep is Bullet's bit for bit.
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
-
-#include <algorithm>
 
 #include "sim/mujoco_contact_solver.h"
 
 namespace nsr::sim {
-namespace {
 
-// The multibody's pending velocity change, which applyDeltaVeeMultiDof2 adds to (and the world
-// adds to its velocities after the solve). Bullet gives it out read-only; the multibody itself
-// is not const.
-btScalar* pending_velocity_change(btMultiBody& multibody) {
-  return const_cast<btScalar*>(multibody.getDeltaVelocityVector());
+btScalar MujocoContactSolver::side_velocity(const btMultiBody* multibody, int jacobian_index,
+                                            int velocity_index, int solver_body,
+                                            const btVector3& linear,
+                                            const btVector3& relpos_cross) {
+  if (multibody != nullptr) {
+    // A fixed base's six velocity entries are 0: its terms add nothing (the sum is the same bit
+    // for bit).
+    const btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
+    const btScalar* dv = &m_data.m_deltaVelocities[velocity_index];
+    btScalar velocity = 0;
+    for (int i = multibody->hasFixedBase() ? 6 : 0; i < multibody->getNumDofs() + 6; ++i)
+      velocity += jacobian[i] * dv[i];
+    return velocity;
+  }
+  if (solver_body < 0) return 0;
+  const btSolverBody& body = m_tmpSolverBodyPool[solver_body];
+  return linear.dot(body.m_deltaLinearVelocity) + relpos_cross.dot(body.m_deltaAngularVelocity);
 }
 
-}  // namespace
+void MujocoContactSolver::apply_side_impulse(btMultiBody* multibody, int jacobian_index,
+                                             int velocity_index, int solver_body,
+                                             const btVector3& linear,
+                                             const btVector3& angular_component, double impulse) {
+  if (multibody != nullptr) {
+    // Bullet's applyDeltaVee and applyDeltaVeeMultiDof2 in one loop (DIRECTLY_UPDATE_VELOCITY_
+    // DURING_SOLVER_ITERATIONS), without a fixed base's six entries (their unit responses are 0).
+    const btScalar* response = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
+    btScalar* dv = &m_data.m_deltaVelocities[velocity_index];
+    btScalar* pending = pending_velocity_change(*multibody);
+    for (int i = multibody->hasFixedBase() ? 6 : 0; i < multibody->getNumDofs() + 6; ++i) {
+      dv[i] += response[i] * impulse;
+      pending[i] += response[i] * impulse;
+    }
+  } else if (solver_body >= 0) {
+    btSolverBody& body = m_tmpSolverBodyPool[solver_body];
+    body.internalApplyImpulse(linear * body.internalGetInvMass(), angular_component, impulse);
+  }
+}
 
 btScalar MujocoContactSolver::resolve_row(btMultiBodySolverConstraint& c) {
-  btScalar* jacobians = &m_data.m_jacobians[0];
-  btScalar* delta_velocities = &m_data.m_deltaVelocities[0];
-  btScalar* unit_responses = &m_data.m_deltaVelocitiesUnitImpulse[0];
   btScalar delta_impulse = c.m_rhs - btScalar(c.m_appliedImpulse) * c.m_cfm;
-  btScalar velocity_a = 0;
-  btScalar velocity_b = 0;
-  btSolverBody* body_a = nullptr;
-  btSolverBody* body_b = nullptr;
-  // A fixed base's six velocity entries and unit responses are 0: its terms add nothing (the sums
-  // are the same bit for bit) and its entries never change.
-  int first_a = 0, end_a = 0, first_b = 0, end_b = 0;
-  if (c.m_multiBodyA) {
-    first_a = c.m_multiBodyA->hasFixedBase() ? 6 : 0;
-    end_a = c.m_multiBodyA->getNumDofs() + 6;
-    const btScalar* jacobian = jacobians + c.m_jacAindex;
-    const btScalar* dv = delta_velocities + c.m_deltaVelAindex;
-    for (int i = first_a; i < end_a; ++i) velocity_a += jacobian[i] * dv[i];
-  } else if (c.m_solverBodyIdA >= 0) {
-    body_a = &m_tmpSolverBodyPool[c.m_solverBodyIdA];
-    velocity_a += c.m_contactNormal1.dot(body_a->internalGetDeltaLinearVelocity()) +
-                  c.m_relpos1CrossNormal.dot(body_a->internalGetDeltaAngularVelocity());
-  }
-  if (c.m_multiBodyB) {
-    first_b = c.m_multiBodyB->hasFixedBase() ? 6 : 0;
-    end_b = c.m_multiBodyB->getNumDofs() + 6;
-    const btScalar* jacobian = jacobians + c.m_jacBindex;
-    const btScalar* dv = delta_velocities + c.m_deltaVelBindex;
-    for (int i = first_b; i < end_b; ++i) velocity_b += jacobian[i] * dv[i];
-  } else if (c.m_solverBodyIdB >= 0) {
-    body_b = &m_tmpSolverBodyPool[c.m_solverBodyIdB];
-    velocity_b += c.m_contactNormal2.dot(body_b->internalGetDeltaLinearVelocity()) +
-                  c.m_relpos2CrossNormal.dot(body_b->internalGetDeltaAngularVelocity());
-  }
+  const btScalar velocity_a =
+      side_velocity(c.m_multiBodyA, c.m_jacAindex, c.m_deltaVelAindex, c.m_solverBodyIdA,
+                    c.m_contactNormal1, c.m_relpos1CrossNormal);
+  const btScalar velocity_b =
+      side_velocity(c.m_multiBodyB, c.m_jacBindex, c.m_deltaVelBindex, c.m_solverBodyIdB,
+                    c.m_contactNormal2, c.m_relpos2CrossNormal);
   delta_impulse -= velocity_a * c.m_jacDiagABInv;
   delta_impulse -= velocity_b * c.m_jacDiagABInv;
   const btScalar sum = btScalar(c.m_appliedImpulse) + delta_impulse;
@@ -69,32 +69,10 @@ btScalar MujocoContactSolver::resolve_row(btMultiBodySolverConstraint& c) {
   } else {
     c.m_appliedImpulse = sum;
   }
-  // The impulse's velocity change: the solver's accumulated one and the multibody's pending one
-  // (Bullet updates both, DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS).
-  if (c.m_multiBodyA) {
-    const btScalar* response = unit_responses + c.m_jacAindex;
-    btScalar* dv = delta_velocities + c.m_deltaVelAindex;
-    btScalar* v = pending_velocity_change(*c.m_multiBodyA);
-    for (int i = first_a; i < end_a; ++i) {
-      dv[i] += response[i] * delta_impulse;
-      v[i] += response[i] * delta_impulse;
-    }
-  } else if (c.m_solverBodyIdA >= 0) {
-    body_a->internalApplyImpulse(c.m_contactNormal1 * body_a->internalGetInvMass(),
-                                 c.m_angularComponentA, delta_impulse);
-  }
-  if (c.m_multiBodyB) {
-    const btScalar* response = unit_responses + c.m_jacBindex;
-    btScalar* dv = delta_velocities + c.m_deltaVelBindex;
-    btScalar* v = pending_velocity_change(*c.m_multiBodyB);
-    for (int i = first_b; i < end_b; ++i) {
-      dv[i] += response[i] * delta_impulse;
-      v[i] += response[i] * delta_impulse;
-    }
-  } else if (c.m_solverBodyIdB >= 0) {
-    body_b->internalApplyImpulse(c.m_contactNormal2 * body_b->internalGetInvMass(),
-                                 c.m_angularComponentB, delta_impulse);
-  }
+  apply_side_impulse(c.m_multiBodyA, c.m_jacAindex, c.m_deltaVelAindex, c.m_solverBodyIdA,
+                     c.m_contactNormal1, c.m_angularComponentA, delta_impulse);
+  apply_side_impulse(c.m_multiBodyB, c.m_jacBindex, c.m_deltaVelBindex, c.m_solverBodyIdB,
+                     c.m_contactNormal2, c.m_angularComponentB, delta_impulse);
   return delta_impulse / c.m_jacDiagABInv;
 }
 

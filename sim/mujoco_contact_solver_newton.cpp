@@ -174,7 +174,7 @@ bool MujocoContactSolver::solve_by_newton() {
     if (body.multibody != nullptr) {
       const int n = body.multibody->getNumDofs();
       btScalar* dv = &m_data.m_deltaVelocities[body.multibody->getCompanionId() + 6];
-      btScalar* pending = const_cast<btScalar*>(body.multibody->getDeltaVelocityVector()) + 6;
+      btScalar* pending = pending_velocity_change(*body.multibody) + 6;
       for (int k = 0; k < n; ++k) {
         pending[k] += newton_x_[body.offset + k] - newton_start_[body.offset + k];
         dv[k] = newton_x_[body.offset + k];

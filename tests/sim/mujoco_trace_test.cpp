@@ -222,10 +222,12 @@ const std::vector<TraceCase> kTraces = {
      "MuJoCo's"},
     {"slide_demo_b",
      "FetchSlide",
-     {0.001, 0.001, 0.035},
-     "0.37 mm mean, 0.50 mm at worst; the puck ends 23 mm off: the fingers' kick at the launch "
-     "decides it (with sequential impulses the rows' order alone moved it by tens of mm; "
-     "MuJoCo's own model variants put it 5-69 mm from MuJoCo's, docs/physics.md)"},
+     {0.001, 0.001, 0.05},
+     "0.37 mm mean, 0.50 mm at worst; the puck ends 33 mm off: the fingers' kick at the launch "
+     "decides it, so that rounding alone moves it (23 mm before the warm start's impulses were "
+     "applied without contracted multiply-adds; with sequential impulses the rows' order moved "
+     "it by tens of mm; MuJoCo's own model variants put it 5-69 mm from MuJoCo's, "
+     "docs/physics.md)"},
     {"reach_random_301",
      "FetchReach",
      {0.002, 0.005, 0.015},
