@@ -41,25 +41,19 @@ bool MujocoContactSolver::solve_by_newton() {
   newton_rows_.clear();
   newton_bodies_.clear();
   int dofs = 0;
-  const auto body_of_multibody = [&](btMultiBody* multibody) -> int {
+  // A body's place among the Newton problem's bodies (a multibody, or else a solver body), or
+  // -1; add_body appends one not there yet.
+  const auto find_body = [&](const btMultiBody* multibody, int solver_body) {
     for (int b = 0; b < static_cast<int>(newton_bodies_.size()); ++b)
-      if (newton_bodies_[b].multibody == multibody) return b;
-    NewtonBody body;
-    body.multibody = multibody;
-    body.offset = dofs;
-    dofs += multibody->getNumDofs();
-    newton_bodies_.push_back(body);
-    return static_cast<int>(newton_bodies_.size()) - 1;
+      if (newton_bodies_[b].multibody == multibody &&
+          (multibody != nullptr || newton_bodies_[b].solver_body == solver_body))
+        return b;
+    return -1;
   };
-  const auto body_of_solver_body = [&](int id) -> int {
-    for (int b = 0; b < static_cast<int>(newton_bodies_.size()); ++b)
-      if (newton_bodies_[b].multibody == nullptr && newton_bodies_[b].solver_body == id) return b;
-    NewtonBody body;
-    body.solver_body = id;
-    body.offset = dofs;
-    dofs += 6;
-    newton_bodies_.push_back(body);
-    return static_cast<int>(newton_bodies_.size()) - 1;
+  const auto add_body = [&](btMultiBody* multibody, int solver_body) {
+    if (find_body(multibody, solver_body) >= 0) return;
+    newton_bodies_.push_back({multibody, multibody != nullptr ? -1 : solver_body, dofs});
+    dofs += multibody != nullptr ? multibody->getNumDofs() : 6;
   };
   // A rigid side that moves (not the fixed body, not a static or kinematic one).
   const auto moving_solver_body = [&](int id) {
@@ -82,13 +76,13 @@ bool MujocoContactSolver::solve_by_newton() {
       for (btMultiBody* multibody : {row.m_multiBodyA, row.m_multiBodyB}) {
         if (multibody == nullptr) continue;
         if (!multibody->hasFixedBase() || active_joint_inertia(multibody) == nullptr) return false;
-        body_of_multibody(multibody);
+        add_body(multibody, -1);
       }
       for (const int id : {row.m_multiBodyA == nullptr ? row.m_solverBodyIdA : -1,
                            row.m_multiBodyB == nullptr ? row.m_solverBodyIdB : -1}) {
         if (!moving_solver_body(id)) continue;
         if (!free_solver_body(id)) return false;
-        body_of_solver_body(id);
+        add_body(nullptr, id);
       }
       newton_rows_.push_back(&row);
     }
@@ -124,20 +118,12 @@ bool MujocoContactSolver::solve_by_newton() {
   // The rows: J over the dofs (a multibody side's moving entries, a rigid side's linear and
   // angular parts), b = rhs / jacDiagABInv (the wanted J x), D = 1 / R = jacDiagABInv / cfm.
   newton_.jacobian.topRows(r).setZero();
-  const auto body_index = [&](btMultiBody* multibody, int solver_body) {
-    for (int b = 0; b < static_cast<int>(newton_bodies_.size()); ++b)
-      if (multibody != nullptr ? newton_bodies_[b].multibody == multibody
-                               : (newton_bodies_[b].multibody == nullptr &&
-                                  newton_bodies_[b].solver_body == solver_body))
-        return b;
-    return -1;
-  };
   for (int i = 0; i < r; ++i) {
     const btMultiBodySolverConstraint& row = *newton_rows_[i];
     for (int side = 0; side < 2; ++side) {
       btMultiBody* multibody = side == 0 ? row.m_multiBodyA : row.m_multiBodyB;
       const int solver_body = side == 0 ? row.m_solverBodyIdA : row.m_solverBodyIdB;
-      const int b = body_index(multibody, solver_body);
+      const int b = find_body(multibody, multibody != nullptr ? -1 : solver_body);
       if (b < 0) continue;  // the fixed body, or a static one
       const int offset = newton_bodies_[b].offset;
       if (multibody != nullptr) {

@@ -61,6 +61,7 @@ MujocoJointInertia::MujocoJointInertia(btMultiBody& multibody, std::vector<Joint
 // ---------------------------------------------------------------------------------------------
 
 void MujocoJointInertia::update_kinematics() {
+  kinematics_current_ = true;
   const int links = multibody_.getNumLinks();
   // Kinematics from Bullet's cached joint transforms, as fillConstraintJacobianMultiDof walks
   // them: rot_from_world of a link is its parent's turned by the parent-to-link rotation, and
@@ -197,7 +198,7 @@ void MujocoJointInertia::solve_in_place(const Cholesky& cholesky, double* x) con
 // ---------------------------------------------------------------------------------------------
 
 void MujocoJointInertia::begin_solve(const std::vector<double>& v_start) {
-  update_kinematics();
+  if (!kinematics_current_) update_kinematics();
   compute_mass_matrix();
   // Off-tree entries (two dofs on different branches) stay 0 from the construction.
   scratch_matrix_ = mass_;
@@ -265,6 +266,7 @@ void MujocoJointInertia::end_solve(const std::vector<double>& v_start) {
   applied_.tail(dofs_) = scratch_rhs_ - scratch_dv_;
   multibody_.applyDeltaVeeMultiDof(applied_.data(), 1.0);
   active_ = false;
+  kinematics_current_ = false;  // the configuration moves next
 }
 
 }  // namespace nsr::sim

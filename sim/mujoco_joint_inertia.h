@@ -52,7 +52,8 @@ class MujocoJointInertia {
   // Whether begin_solve ran for this substep and end_solve has not (the factors are valid).
   bool active() const { return active_; }
   // The links' world poses, centres of mass and joint motions at the multibody's present
-  // configuration, for point_jacobian (begin_solve updates them too).
+  // configuration, for point_jacobian. begin_solve uses them as they are when they were updated
+  // since the last end_solve (the configuration moves only after a solve), else updates them.
   void update_kinematics();
   // Writes (M + A)^-1 J^T (6 + dofs; the fixed base's six entries 0) for a row J (6 + dofs).
   void solve(const btScalar* jacobian, btScalar* delta) const;
@@ -84,6 +85,7 @@ class MujocoJointInertia {
   btMultiBody& multibody_;
   int dofs_;  // the multibody's dofs (the velocity vector has 6 more, the fixed base's)
   bool active_ = false;
+  bool kinematics_current_ = false;  // update_kinematics ran since the last end_solve
 
   // Per dof: the armature and h D.
   Eigen::VectorXd armature_;
