@@ -231,18 +231,6 @@ CollisionDispatcher::CollisionDispatcher(btCollisionConfiguration* configuration
   setNearCallback(&CollisionDispatcher::near_callback);
 }
 
-bool CollisionDispatcher::is_plane_mesh_pair(const btCollisionObject* a,
-                                             const btCollisionObject* b) const {
-  if (solver_ == nullptr) return false;
-  const ContactBody* body_a = solver_->contact_body(a);
-  const ContactBody* body_b = solver_->contact_body(b);
-  if (body_a == nullptr || body_b == nullptr) return false;
-  const btCollisionObject* hull = body_a->geom.plane ? b : body_b->geom.plane ? a : nullptr;
-  return hull != nullptr &&
-         (hull->getCollisionShape()->getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE ||
-          hull->getCollisionShape()->isCompound());
-}
-
 void CollisionDispatcher::near_callback(btBroadphasePair& pair, btCollisionDispatcher& dispatcher,
                                         const btDispatcherInfo& info) {
   auto& self = static_cast<CollisionDispatcher&>(dispatcher);
@@ -258,7 +246,7 @@ void CollisionDispatcher::near_callback(btBroadphasePair& pair, btCollisionDispa
   // btAlignedAlloc's (the pool's blocks are sized for Bullet's own algorithms and its allocate
   // does not check the size in a release build).
   if (pair.m_algorithm == nullptr) {
-    if (self.is_plane_mesh_pair(a, b)) {
+    if (self.solver_ != nullptr && self.solver_->is_plane_mesh_pair(a, b)) {
       void* memory = btAlignedAlloc(sizeof(PlaneMeshPairAlgorithm), 16);
       pair.m_algorithm = new (memory) PlaneMeshPairAlgorithm(self, a, b);
     } else if (btCollisionAlgorithm* inner =

@@ -43,8 +43,6 @@ class CollisionDispatcher : public btCollisionDispatcher {
   // Bullet's defaultNearCallback with the pair's algorithm wrapped (see above).
   static void near_callback(btBroadphasePair& pair, btCollisionDispatcher& dispatcher,
                             const btDispatcherInfo& info);
-  // Whether (a, b) is a MuJoCo plane against a convex mesh or a compound (the solver's rule).
-  bool is_plane_mesh_pair(const btCollisionObject* a, const btCollisionObject* b) const;
 
   const MujocoContactSolver* solver_ = nullptr;
   bool skip_apart_pairs_ = true;

@@ -140,6 +140,17 @@ void MujocoContactSolver::clear_warm_start() {
   previous_impulses_.clear();
 }
 
+bool MujocoContactSolver::is_plane_mesh_pair(const btCollisionObject* a,
+                                             const btCollisionObject* b) const {
+  const ContactBody* body_a = contact_body(a);
+  const ContactBody* body_b = contact_body(b);
+  if (body_a == nullptr || body_b == nullptr) return false;
+  const btCollisionObject* hull = body_a->geom.plane ? b : body_b->geom.plane ? a : nullptr;
+  return hull != nullptr &&
+         (hull->getCollisionShape()->getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE ||
+          hull->getCollisionShape()->isCompound());
+}
+
 MujocoContactSolver::ContactReport MujocoContactSolver::contact_report(int contact) const {
   const ContactRecord& record = previous_contacts_.at(contact);
   return {record.object_a, record.object_b, record.r,
@@ -197,12 +208,7 @@ btScalar MujocoContactSolver::solveGroupCacheFriendlySetup(
         b.solver_body == m_fixedBodyId)
       continue;  // two fixed things
     // A convex mesh on a MuJoCo plane: MuJoCo's plane-mesh points instead of Bullet's.
-    const btCollisionObject* hull_object = body_a.geom.plane   ? object_b
-                                           : body_b.geom.plane ? object_a
-                                                               : nullptr;
-    if (hull_object &&
-        (hull_object->getCollisionShape()->getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE ||
-         hull_object->getCollisionShape()->isCompound())) {
+    if (is_plane_mesh_pair(object_a, object_b)) {
       add_plane_mesh_contacts(object_a, object_b, body_a, body_b, a, b, infoGlobal);
       continue;
     }

@@ -111,6 +111,9 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   void forget_contact_body(const btCollisionObject* object);
   // The collider's ContactBody, or nullptr.
   const ContactBody* contact_body(const btCollisionObject* object) const;
+  // Whether two colliders are a MuJoCo plane against a convex mesh or a compound of them, whose
+  // contacts the solver makes itself (plane_mesh_points), not from Bullet's points.
+  bool is_plane_mesh_pair(const btCollisionObject* a, const btCollisionObject* b) const;
 
   // ------------------------------------------------------------------ per substep
   // Remembers every multibody's joint velocities at the start of a substep (before gravity and the
