@@ -28,12 +28,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/base_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/base_link.ply"/></geometry>
       <material name="fetch_grey"><color rgba="0.356 0.361 0.376 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/base_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/base_link.ply"/></geometry>
     </collision>
   </link>
 
@@ -48,12 +48,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/estop_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/estop_link.ply"/></geometry>
       <material name="fetch_estop_red"><color rgba="0.8 0 0 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/estop_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/estop_link.ply"/></geometry>
     </collision>
   </link>
   <joint name="estop_joint" type="fixed">
@@ -70,12 +70,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/laser_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/laser_link.ply"/></geometry>
       <material name="fetch_laser"><color rgba="0.7922 0.8196 0.9333 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/laser_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/laser_link.ply"/></geometry>
     </collision>
   </link>
   <joint name="laser_joint" type="fixed">
@@ -95,12 +95,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/torso_fixed_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/torso_fixed_link.ply"/></geometry>
       <material name="fetch_blue"><color rgba="0.086 0.506 0.767 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/torso_fixed_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/torso_fixed_link.ply"/></geometry>
     </collision>
   </link>
   <joint name="torso_fixed_joint" type="fixed">
@@ -117,12 +117,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/torso_lift_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/torso_lift_link.ply"/></geometry>
       <material name="fetch_white"><color rgba="1 1 1 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/torso_lift_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/torso_lift_link.ply"/></geometry>
     </collision>
   </link>
   <!-- A real prismatic joint (so FK can be asked for any torso height); the
@@ -152,12 +152,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/head_pan_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/head_pan_link.ply"/></geometry>
       <material name="fetch_grey"><color rgba="0.356 0.361 0.376 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/head_pan_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/head_pan_link.ply"/></geometry>
     </collision>
   </link>
   <!-- head pan held at 0 -->
@@ -175,12 +175,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/head_tilt_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/head_tilt_link.ply"/></geometry>
       <material name="fetch_blue"><color rgba="0.086 0.506 0.767 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/head_tilt_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/head_tilt_link.ply"/></geometry>
     </collision>
   </link>
   <!-- head tilt held at 0.06 rad (MuJoCo's qpos0 for head_tilt_joint) -->
@@ -209,12 +209,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/shoulder_pan_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/shoulder_pan_link.ply"/></geometry>
       <material name="fetch_white"><color rgba="1 1 1 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/shoulder_pan_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/shoulder_pan_link.ply"/></geometry>
     </collision>
   </link>
   <joint name="shoulder_pan_joint" type="revolute">
@@ -234,12 +234,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/shoulder_lift_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/shoulder_lift_link.ply"/></geometry>
       <material name="fetch_blue"><color rgba="0.086 0.506 0.767 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/shoulder_lift_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/shoulder_lift_link.ply"/></geometry>
     </collision>
   </link>
   <joint name="shoulder_lift_joint" type="revolute">
@@ -259,12 +259,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/upperarm_roll_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/upperarm_roll_link.ply"/></geometry>
       <material name="fetch_white"><color rgba="1 1 1 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/upperarm_roll_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/upperarm_roll_link.ply"/></geometry>
     </collision>
   </link>
   <joint name="upperarm_roll_joint" type="continuous">
@@ -284,12 +284,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/elbow_flex_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/elbow_flex_link.ply"/></geometry>
       <material name="fetch_blue"><color rgba="0.086 0.506 0.767 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/elbow_flex_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/elbow_flex_link.ply"/></geometry>
     </collision>
   </link>
   <joint name="elbow_flex_joint" type="revolute">
@@ -309,12 +309,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/forearm_roll_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/forearm_roll_link.ply"/></geometry>
       <material name="fetch_white"><color rgba="1 1 1 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/forearm_roll_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/forearm_roll_link.ply"/></geometry>
     </collision>
   </link>
   <!-- MJCF: damping 3.5247, armature 2.7538, spring 10 N m/rad towards 0
@@ -336,12 +336,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/wrist_flex_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/wrist_flex_link.ply"/></geometry>
       <material name="fetch_blue"><color rgba="0.086 0.506 0.767 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/wrist_flex_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/wrist_flex_link.ply"/></geometry>
     </collision>
   </link>
   <joint name="wrist_flex_joint" type="revolute">
@@ -361,12 +361,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/wrist_roll_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/wrist_roll_link.ply"/></geometry>
       <material name="fetch_white"><color rgba="1 1 1 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/wrist_roll_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/wrist_roll_link.ply"/></geometry>
     </collision>
   </link>
   <joint name="wrist_roll_joint" type="continuous">
@@ -389,12 +389,12 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/gripper_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/gripper_link.ply"/></geometry>
       <material name="fetch_white"><color rgba="1 1 1 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/collision/gripper_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/collision/gripper_link.ply"/></geometry>
     </collision>
   </link>
   <!-- official name; its axis (0 1 0) is unused by a fixed joint -->
@@ -442,7 +442,7 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/r_gripper_finger_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/r_gripper_finger_link.ply"/></geometry>
       <material name="fetch_grey"><color rgba="0.356 0.361 0.376 1"/></material>
     </visual>
     <collision>
@@ -471,7 +471,7 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="../meshes/fetch/visual/l_gripper_finger_link.obj"/></geometry>
+      <geometry><mesh filename="../meshes/fetch/visual/l_gripper_finger_link.ply"/></geometry>
       <material name="fetch_grey"><color rgba="0.356 0.361 0.376 1"/></material>
     </visual>
     <collision>

@@ -129,7 +129,7 @@ TEST(MeshLibraryTest, LoadsAfterAnError) {
 TEST(MeshLibraryTest, LoadsProjectGripperMesh) {
   MeshLibrary library;
   const auto mesh =
-      library.load(std::string(NSR_PROJECT_DIR) + "/meshes/fetch/collision/gripper_link.obj");
+      library.load(std::string(NSR_PROJECT_DIR) + "/meshes/fetch/collision/gripper_link.ply");
   EXPECT_GT(mesh->triangles.size(), 0u);
   EXPECT_NEAR(mesh->bounding_box_min.x(), -0.1540, 1e-4);
   EXPECT_NEAR(mesh->bounding_box_max.x(), -0.0320, 1e-4);
