@@ -14,6 +14,7 @@
 // their bounds no longer change. See docs/physics.md ("The solver's convergence").
 
 #include <Eigen/Dense>
+#include <vector>
 
 namespace nsr::sim {
 
@@ -40,12 +41,27 @@ class PrimalNewtonSolver {
   const Eigen::VectorXd& impulses() const { return impulses_; }
 
  private:
+  // The rows' nonzero Jacobian entries (a contact's row moves its two bodies' dofs only): row i's
+  // are entries row_begin_[i] .. row_begin_[i + 1] - 1 of nonzero_dof_ and nonzero_value_.
+  void collect_nonzeros();
+  // y = J x over the nonzero entries (x of n entries, y of r).
+  void multiply_jacobian(const double* x, double* y) const;
   // lambda and whether each row is inside its bounds, for row velocities y = J x.
   void row_impulses(const Eigen::VectorXd& y, Eigen::VectorXd& lambda,
                     Eigen::VectorXd& active) const;
+  // hessian_lower_ <- the lower triangle of M + J^T diag(D active) J; then its Cholesky factor
+  // in place. False where the Hessian is not positive definite (a non-finite problem).
+  bool factor_hessian();
+  // v <- H^-1 v through the factor of factor_hessian (v of n entries).
+  void solve_hessian(double* v) const;
 
   int dofs_ = 0;
   int rows_ = 0;
+  std::vector<int> row_begin_;         // r + 1
+  std::vector<int> nonzero_dof_;       // grows to the largest r x n seen
+  std::vector<double> nonzero_value_;  // the entries of nonzero_dof_
+  std::vector<double> hessian_lower_;  // n x n row-major: H's lower triangle, then its factor L
+  std::vector<double> inverse_diagonal_;  // 1 / L_ii
   Eigen::VectorXd impulses_;
   Eigen::VectorXd active_;        // 1 where a row is inside its bounds, else 0
   Eigen::VectorXd row_velocity_;  // J x
@@ -56,9 +72,6 @@ class PrimalNewtonSolver {
   Eigen::VectorXd step_;
   Eigen::VectorXd mass_x_;
   Eigen::VectorXd mass_step_;
-  Eigen::MatrixXd hessian_;
-  Eigen::MatrixXd weighted_jacobian_;  // diag(D active) J
-  Eigen::LLT<Eigen::MatrixXd> factor_;
 };
 
 }  // namespace nsr::sim
