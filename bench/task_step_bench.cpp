@@ -1,15 +1,22 @@
 // Speed of the four Fetch tasks through the goal-environment interface (sim/fetch_env): env
 // steps per second under uniform random actions with a reset every 50 steps (reset time
-// included), one env on one thread, as the MuJoCo baselines of reference-numbers.md section
-// 10.1 were measured (MuJoCo 2.2.2 in C++, one core: Reach 1772, Push 1403, PickAndPlace 1500,
-// Slide 1324 env steps/s). With sim/vector_env, also FetchPush with 2 envs on 1 and 2 threads.
+// included), one env on one thread, as MuJoCo's are measured by `fetch_mj bench` (MuJoCo 2.2.2
+// in C++, one core). With sim/vector_env, also FetchPush with 2 envs on 1 and 2 threads.
 //
 //   ./build/bench/task_step_bench            (or --benchmark_filter=TaskStep)
+//
+// The ratio to MuJoCo (x_mujoco) is reported only against MuJoCo's speed measured on the same
+// machine, given as NSR_MUJOCO_STEPS_PER_S="FetchReach=2100,FetchPush=1650,..." (env steps/s);
+// bench/compare_with_mujoco.sh measures it with fetch_mj and runs this benchmark beside it.
 
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <memory>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "sim/fetch_env.h"
@@ -23,12 +30,43 @@ namespace {
 
 constexpr int kEpisodeSteps = 50;
 
-// MuJoCo one-core env steps/s of a task (reference-numbers.md 10.1).
-double mujoco_steps_per_s(const std::string& id) {
-  if (id == "FetchReach") return 1772.0;
-  if (id == "FetchPush") return 1403.0;
-  if (id == "FetchPickAndPlace") return 1500.0;
-  return 1324.0;  // FetchSlide
+// MuJoCo's one-core env steps/s per task, from NSR_MUJOCO_STEPS_PER_S ("Task=rate,..."): empty
+// where it is not set. A malformed value stops the program with a one-line error.
+const std::map<std::string, double>& measured_mujoco_speeds() {
+  static const std::map<std::string, double> speeds = [] {
+    std::map<std::string, double> result;
+    const char* text = std::getenv("NSR_MUJOCO_STEPS_PER_S");
+    if (text == nullptr) return result;
+    std::stringstream list(text);
+    std::string entry;
+    while (std::getline(list, entry, ',')) {
+      const std::size_t equals = entry.find('=');
+      char* end = nullptr;
+      const double rate =
+          equals == std::string::npos ? 0.0 : std::strtod(entry.c_str() + equals + 1, &end);
+      if (equals == std::string::npos || end == entry.c_str() + equals + 1 || *end != '\0' ||
+          !(rate > 0)) {
+        std::fprintf(stderr,
+                     "task_step_bench: NSR_MUJOCO_STEPS_PER_S: entry '%s' is not Task=steps_per_s "
+                     "with a positive rate\n",
+                     entry.c_str());
+        std::exit(2);
+      }
+      result[entry.substr(0, equals)] = rate;
+    }
+    return result;
+  }();
+  return speeds;
+}
+
+// Adds MuJoCo's measured speed of task `id` and the ratio to it (`steps` per second), where
+// MuJoCo was measured.
+void add_mujoco_ratio(benchmark::State& state, const std::string& id, double steps) {
+  const auto found = measured_mujoco_speeds().find(id);
+  if (found == measured_mujoco_speeds().end()) return;
+  state.counters["x_mujoco"] =
+      benchmark::Counter(steps / found->second, benchmark::Counter::kIsRate);
+  state.counters["mujoco_steps_per_s"] = found->second;
 }
 
 Eigen::Vector4d random_action(std::mt19937_64& rng) {
@@ -36,9 +74,8 @@ Eigen::Vector4d random_action(std::mt19937_64& rng) {
   return {uniform(rng), uniform(rng), uniform(rng), uniform(rng)};
 }
 
-// One env step of `id`; every 50th iteration also resets. Rates are per second of the
-// thread's CPU time (robust to other processes on the machine); the vector benchmark below uses
-// wall-clock time, as its worker threads' time is not the calling thread's.
+// One env step of `id`; every 50th iteration also resets. Rates are per wall-clock second, as
+// fetch_mj measures MuJoCo's (so measure on a quiet machine).
 // `exact`: MuJoCo's exact arm model (the default), else the approximation.
 void BM_TaskStep(benchmark::State& state, const std::string& id, bool exact) {
   nsr::sim::FetchTaskConfig config = nsr::sim::FetchTaskConfig::from_id(id);
@@ -56,38 +93,43 @@ void BM_TaskStep(benchmark::State& state, const std::string& id, bool exact) {
     ++steps;
   }
   benchmark::DoNotOptimize(checksum);
-  const double mujoco = mujoco_steps_per_s(id);
   state.counters["env_steps_per_s"] =
       benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
-  state.counters["x_mujoco"] =
-      benchmark::Counter(double(steps) / mujoco, benchmark::Counter::kIsRate);
-  state.counters["mujoco_steps_per_s"] = mujoco;
+  add_mujoco_ratio(state, id, double(steps));
 }
 BENCHMARK_CAPTURE(BM_TaskStep, FetchReach, std::string("FetchReach"), true)
     ->Unit(benchmark::kMicrosecond)
-    ->MinTime(3.0);
+    ->MinTime(3.0)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_TaskStep, FetchReach_approximate, std::string("FetchReach"), false)
     ->Unit(benchmark::kMicrosecond)
-    ->MinTime(3.0);
+    ->MinTime(3.0)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_TaskStep, FetchPush, std::string("FetchPush"), true)
     ->Unit(benchmark::kMicrosecond)
-    ->MinTime(3.0);
+    ->MinTime(3.0)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_TaskStep, FetchPush_approximate, std::string("FetchPush"), false)
     ->Unit(benchmark::kMicrosecond)
-    ->MinTime(3.0);
+    ->MinTime(3.0)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_TaskStep, FetchPickAndPlace, std::string("FetchPickAndPlace"), true)
     ->Unit(benchmark::kMicrosecond)
-    ->MinTime(3.0);
+    ->MinTime(3.0)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_TaskStep, FetchPickAndPlace_approximate, std::string("FetchPickAndPlace"),
                   false)
     ->Unit(benchmark::kMicrosecond)
-    ->MinTime(3.0);
+    ->MinTime(3.0)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_TaskStep, FetchSlide, std::string("FetchSlide"), true)
     ->Unit(benchmark::kMicrosecond)
-    ->MinTime(3.0);
+    ->MinTime(3.0)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_TaskStep, FetchSlide_approximate, std::string("FetchSlide"), false)
     ->Unit(benchmark::kMicrosecond)
-    ->MinTime(3.0);
+    ->MinTime(3.0)
+    ->UseRealTime();
 
 #ifdef NSR_HAVE_VECTOR_ENV
 // FetchPush, 2 envs stepped together on state.range(0) threads; one iteration steps both, a
@@ -109,8 +151,7 @@ void BM_VectorPush2Envs(benchmark::State& state) {
   }
   const double steps = double(iterations) * num_envs;
   state.counters["env_steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
-  state.counters["x_mujoco"] =
-      benchmark::Counter(steps / mujoco_steps_per_s("FetchPush"), benchmark::Counter::kIsRate);
+  add_mujoco_ratio(state, "FetchPush", steps);
 }
 BENCHMARK(BM_VectorPush2Envs)
     ->ArgName("threads")

@@ -113,12 +113,13 @@ double separation_lower_bound(const btCollisionObject& a, const btCollisionObjec
 // The farthest any point of a collider's shape has moved from pose X0 to X: the origin's
 // displacement plus |(R - R0) r| <= |R - R0|_F |r| for the points r of the shape, |r| at most its
 // angular motion disc.
-double largest_displacement(const btCollisionObject& object, const btTransform& X0) {
+double largest_displacement(const btCollisionObject& object, const btTransform& X0,
+                            double angular_motion_disc) {
   const btTransform& X = object.getWorldTransform();
   double rotation_change2 = 0.0;
   for (int i = 0; i < 3; ++i) rotation_change2 += (X.getBasis()[i] - X0.getBasis()[i]).length2();
   return (X.getOrigin() - X0.getOrigin()).length() +
-         std::sqrt(rotation_change2) * object.getCollisionShape()->getAngularMotionDisc();
+         std::sqrt(rotation_change2) * angular_motion_disc;
 }
 
 }  // namespace
@@ -145,7 +146,8 @@ class CollisionDispatcher::ApartPairAlgorithm : public btCollisionAlgorithm {
     const btCollisionObject& a = *wrap_a->getCollisionObject();
     const btCollisionObject& b = *wrap_b->getCollisionObject();
     if (apart_ && dispatcher_.skip_apart_pairs_ &&
-        largest_displacement(a, X0_a_) + largest_displacement(b, X0_b_) < horizon_m_) {
+        largest_displacement(a, X0_a_, disc_a_) + largest_displacement(b, X0_b_, disc_b_) <
+            horizon_m_) {
       ++dispatcher_.skipped_;
       return;  // still apart: Bullet's narrowphase would add nothing
     }
@@ -174,6 +176,9 @@ class CollisionDispatcher::ApartPairAlgorithm : public btCollisionAlgorithm {
     apart_ = true;
     X0_a_ = a.getWorldTransform();
     X0_b_ = b.getWorldTransform();
+    // (Bullet computes a shape's disc from its bounding box each time it is asked.)
+    disc_a_ = a.getCollisionShape()->getAngularMotionDisc();
+    disc_b_ = b.getCollisionShape()->getAngularMotionDisc();
   }
 
   btScalar calculateTimeOfImpact(btCollisionObject* a, btCollisionObject* b,
@@ -192,6 +197,8 @@ class CollisionDispatcher::ApartPairAlgorithm : public btCollisionAlgorithm {
   double horizon_m_ = 0.0;     // how far they may move in all before they may touch
   int cooldown_ = 0;           // substeps before the next measurement of a near pair
   btTransform X0_a_, X0_b_;    // the two colliders' poses when the distance was measured
+  double disc_a_ = 0.0;        // and their shapes' angular motion discs (bounding radii)
+  double disc_b_ = 0.0;
   btManifoldArray manifolds_;  // scratch
 };
 
