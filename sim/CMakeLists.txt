@@ -14,6 +14,7 @@ add_library(nsr_sim
   mujoco_contact_solver_iteration.cpp
   mujoco_contact_solver_newton.cpp
   mujoco_joint_inertia.cpp
+  multibody_world.cpp
   physics_world.cpp
   primal_newton_solver.cpp
   pick_and_place_policy.cpp

@@ -18,6 +18,7 @@
 #include "sim/bullet_conversions.h"
 #include "sim/collision_dispatcher.h"
 #include "sim/collision_filter.h"
+#include "sim/multibody_world.h"
 #include "sim/mujoco_contact_solver.h"
 
 namespace nsr::sim {
@@ -31,7 +32,7 @@ struct BulletWorldParts {
   CollisionDispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
   MujocoContactSolver solver;
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  MultiBodyWorld world{&dispatcher, &broadphase, &solver, &configuration};
   CollisionFilter filter;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btRigidBody>> bodies;

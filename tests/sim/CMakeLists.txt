@@ -15,6 +15,7 @@ nsr_add_sim_test(urdf_loader_test urdf_loader_test.cpp)
 nsr_add_sim_test(mesh_library_test mesh_library_test.cpp)
 nsr_add_sim_test(collision_dispatcher_test collision_dispatcher_test.cpp)
 nsr_add_sim_test(primal_newton_solver_test primal_newton_solver_test.cpp)
+nsr_add_sim_test(multibody_world_test multibody_world_test.cpp)
 
 # The Fetch robot suite (written alongside sim/fetch_robot*), once it exists.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fetch_robot_test.cpp)
