@@ -204,6 +204,12 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
     joint_inertia_ = std::make_unique<MujocoJointInertia>(model_->multibody(), std::move(joints),
                                                           world_.settings().timestep_s);
     world_.contact_solver().add_joint_inertia(joint_inertia_.get());
+    // Its free motion too, where no row reads Bullet's articulated-body pass: the blocked
+    // gripper has no finger limits (Bullet's hard ones are the only such rows on the robot).
+    if (options_.block_gripper) {
+      world_.add_free_motion(joint_inertia_.get());
+      free_motion_ = true;
+    }
   }
 
   // Fingers: MuJoCo position actuators (kp 30000) with the joints' damping, solved implicitly.
@@ -245,6 +251,7 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
 }
 
 FetchRobot::~FetchRobot() {
+  if (free_motion_) world_.remove_free_motion(joint_inertia_.get());
   if (joint_inertia_) world_.contact_solver().remove_joint_inertia(joint_inertia_.get());
   world_.remove_multibody_constraint(weld_.get());
   if (finger_drive_) world_.remove_multibody_constraint(finger_drive_.get());

@@ -43,6 +43,11 @@ MujocoJointInertia::MujocoJointInertia(btMultiBody& multibody, std::vector<Joint
   composite_mass_.resize(links);
   composite_moment_.resize(links);
   composite_inertia_.resize(links);
+  link_moment_.resize(links);
+  link_inertia_.resize(links);
+  for (auto* vectors : {&velocity_w_, &velocity_v_, &acceleration_w_, &acceleration_v_,
+                        &force_moment_, &force_linear_})
+    vectors->resize(links);
   mass_ = Eigen::MatrixXd::Zero(dofs_, dofs_);
   scratch_matrix_ = Eigen::MatrixXd::Zero(dofs_, dofs_);
   for (Cholesky* cholesky : {&factor_, &damped_}) {
@@ -54,6 +59,7 @@ MujocoJointInertia::MujocoJointInertia(btMultiBody& multibody, std::vector<Joint
   inverse_ = Eigen::MatrixXd::Zero(dofs_, dofs_);
   scratch_lower_inverse_.assign(dofs_ * dofs_, 0.0);
   applied_ = Eigen::VectorXd::Zero(6 + dofs_);
+  free_force_ = Eigen::VectorXd::Zero(dofs_);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -96,11 +102,13 @@ void MujocoJointInertia::compute_mass_matrix() {
     // The link's own spatial inertia about the base's origin.
     const double m = multibody_.getLinkMass(i);
     const Eigen::Vector3d& p = p_BL_[i];
-    composite_mass_[i] = m;
-    composite_moment_[i] = m * p;
-    composite_inertia_[i] =
+    link_moment_[i] = m * p;
+    link_inertia_[i] =
         R_WL_[i] * to_eigen(multibody_.getLinkInertia(i)).asDiagonal() * R_WL_[i].transpose() +
         m * (p.squaredNorm() * Eigen::Matrix3d::Identity() - p * p.transpose());
+    composite_mass_[i] = m;
+    composite_moment_[i] = link_moment_[i];
+    composite_inertia_[i] = link_inertia_[i];
   }
   // Composite bodies: each subtree summed into its root (Bullet numbers parents before children).
   for (int i = links - 1; i >= 0; --i) {
@@ -197,7 +205,7 @@ void MujocoJointInertia::solve_in_place(const Cholesky& cholesky, double* x) con
 // One substep
 // ---------------------------------------------------------------------------------------------
 
-void MujocoJointInertia::begin_solve(const std::vector<double>& v_start) {
+void MujocoJointInertia::prepare_factors() {
   if (!kinematics_current_) update_kinematics();
   compute_mass_matrix();
   // Off-tree entries (two dofs on different branches) stay 0 from the construction.
@@ -207,17 +215,87 @@ void MujocoJointInertia::begin_solve(const std::vector<double>& v_start) {
   invert(factor_);
   scratch_matrix_.diagonal() += damping_;
   factor(scratch_matrix_, damped_);
+  factors_current_ = true;
+}
 
-  // The free velocity change: h M^-1 f -> h (M + A)^-1 f = (M + A)^-1 M dv.
-  const btScalar* v = multibody_.getVelocityVector();
-  for (int i = 0; i < dofs_; ++i) scratch_dv_[i] = v[6 + i] - v_start[6 + i];
-  scratch_rhs_.noalias() = mass_ * scratch_dv_;
-  solve_in_place(factor_, scratch_rhs_.data());
-  // Applied as a change of the velocity vector (6 + dofs; the base's part 0).
-  applied_.setZero();
-  applied_.tail(dofs_) = scratch_rhs_ - scratch_dv_;
-  multibody_.applyDeltaVeeMultiDof(applied_.data(), 1.0);
+void MujocoJointInertia::begin_solve(const std::vector<double>& v_start) {
+  if (!factors_current_) prepare_factors();
+  if (!free_motion_stepped_) {
+    // Bullet's free velocity change: h M^-1 f -> h (M + A)^-1 f = (M + A)^-1 M dv.
+    const btScalar* v = multibody_.getVelocityVector();
+    for (int i = 0; i < dofs_; ++i) scratch_dv_[i] = v[6 + i] - v_start[6 + i];
+    scratch_rhs_.noalias() = mass_ * scratch_dv_;
+    solve_in_place(factor_, scratch_rhs_.data());
+    // Applied as a change of the velocity vector (6 + dofs; the base's part 0).
+    applied_.setZero();
+    applied_.tail(dofs_) = scratch_rhs_ - scratch_dv_;
+    multibody_.applyDeltaVeeMultiDof(applied_.data(), 1.0);
+  }
   active_ = true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The free motion
+// ---------------------------------------------------------------------------------------------
+
+void MujocoJointInertia::free_force(Eigen::VectorXd& force) {
+  const int links = multibody_.getNumLinks();
+  const btScalar* qdot = multibody_.getVelocityVector() + 6;
+  // Outwards: each link's spatial velocity V = V_parent + S qdot and, with zero joint
+  // accelerations, spatial acceleration A = A_parent + V x (S qdot) (the fixed base's 0). Then
+  // the force the link needs, I A + V x* (I V), less the forces applied to it (gravity among
+  // them).
+  for (int i = 0; i < links; ++i) {
+    const int parent = multibody_.getLink(i).m_parent;
+    Eigen::Vector3d w = parent < 0 ? Eigen::Vector3d::Zero() : velocity_w_[parent];
+    Eigen::Vector3d v = parent < 0 ? Eigen::Vector3d::Zero() : velocity_v_[parent];
+    Eigen::Vector3d a_w = parent < 0 ? Eigen::Vector3d::Zero() : acceleration_w_[parent];
+    Eigen::Vector3d a_v = parent < 0 ? Eigen::Vector3d::Zero() : acceleration_v_[parent];
+    if (dof_of_link_[i] >= 0) {
+      const Eigen::Vector3d s_w = axis_w_[i] * qdot[dof_of_link_[i]];
+      const Eigen::Vector3d s_v = axis_v_[i] * qdot[dof_of_link_[i]];
+      w += s_w;
+      v += s_v;
+      a_w += w.cross(s_w);
+      a_v += w.cross(s_v) + v.cross(s_w);
+    }
+    velocity_w_[i] = w;
+    velocity_v_[i] = v;
+    acceleration_w_[i] = a_w;
+    acceleration_v_[i] = a_v;
+    // The spatial inertia about the base's origin: (moment, force) = (I_O w + h x v, m v - h x w).
+    const double m = multibody_.getLinkMass(i);
+    const Eigen::Vector3d& h = link_moment_[i];
+    const Eigen::Matrix3d& I_O = link_inertia_[i];
+    const Eigen::Vector3d momentum_moment = I_O * w + h.cross(v);
+    const Eigen::Vector3d momentum_linear = m * v - h.cross(w);
+    const Eigen::Vector3d applied_force = to_eigen(multibody_.getLinkForce(i));
+    force_moment_[i] = I_O * a_w + h.cross(a_v) + w.cross(momentum_moment) +
+                       v.cross(momentum_linear) - p_BL_[i].cross(applied_force) -
+                       to_eigen(multibody_.getLinkTorque(i));
+    force_linear_[i] = m * a_v - h.cross(a_w) + w.cross(momentum_linear) - applied_force;
+  }
+  // Inwards: each joint takes S . F of its subtree; tau - c = the joint torque less that.
+  for (int i = links - 1; i >= 0; --i) {
+    const int dof = dof_of_link_[i];
+    if (dof >= 0)
+      force[dof] = multibody_.getJointTorque(i) -
+                   (axis_w_[i].dot(force_moment_[i]) + axis_v_[i].dot(force_linear_[i]));
+    const int parent = multibody_.getLink(i).m_parent;
+    if (parent < 0) continue;
+    force_moment_[parent] += force_moment_[i];
+    force_linear_[parent] += force_linear_[i];
+  }
+}
+
+void MujocoJointInertia::step_free_motion(double dt_s) {
+  prepare_factors();
+  free_force(free_force_);
+  solve_in_place(factor_, free_force_.data());
+  applied_.setZero();
+  applied_.tail(dofs_) = dt_s * free_force_;
+  multibody_.applyDeltaVeeMultiDof(applied_.data(), 1.0);
+  free_motion_stepped_ = true;
 }
 
 void MujocoJointInertia::solve(const btScalar* jacobian, btScalar* delta) const {
@@ -267,6 +345,8 @@ void MujocoJointInertia::end_solve(const std::vector<double>& v_start) {
   multibody_.applyDeltaVeeMultiDof(applied_.data(), 1.0);
   active_ = false;
   kinematics_current_ = false;  // the configuration moves next
+  factors_current_ = false;
+  free_motion_stepped_ = false;
 }
 
 }  // namespace nsr::sim

@@ -43,6 +43,7 @@ class MujocoJointInertia {
 
   // The multibody it corrects.
   const btMultiBody& multibody() const { return multibody_; }
+  btMultiBody& multibody() { return multibody_; }
 
   // ------------------------------------------------------------------ one substep's solve
   // At the start of the solver's setup (Bullet's free velocities computed, no rows yet): M and the
@@ -72,6 +73,19 @@ class MujocoJointInertia {
   // velocity change through MuJoCo's implicit damping.
   void end_solve(const std::vector<double>& v_start);
 
+  // ------------------------------------------------------------------ the free motion
+  // Instead of Bullet's articulated-body pass (sim/multibody_world), at the start of a substep:
+  // M and the factors at the present configuration, and the velocities advanced by MuJoCo's free
+  // acceleration, v += dt (M + A)^-1 (tau - c(q, v)) (tau: the joint torques and link forces
+  // applied to the multibody, gravity among them: Bullet applies it as link forces before the
+  // pass; c: the velocity terms). begin_solve then takes the velocities as they are. The applied
+  // forces stay (Bullet clears them at the end of the step).
+  void step_free_motion(double dt_s);
+  // tau - c(q, v) (dofs entries): the joint torques and the links' applied forces less the bias
+  // of the recursive Newton-Euler algorithm with zero joint accelerations (from the kinematics of
+  // the last update_kinematics and the present velocities).
+  void free_force(Eigen::VectorXd& force);
+
   // ------------------------------------------------------------------ the inertia
   // The joint-space inertia M (dofs square, without the armature) of the last begin_solve.
   const Eigen::MatrixXd& mass_matrix() const { return mass_; }
@@ -81,11 +95,16 @@ class MujocoJointInertia {
  private:
   // M (the composite-rigid-body algorithm) from the kinematics of update_kinematics.
   void compute_mass_matrix();
+  // M, the factors of M + A and M + A + h D and the inverse of M + A at the present
+  // configuration (once per substep).
+  void prepare_factors();
 
   btMultiBody& multibody_;
   int dofs_;  // the multibody's dofs (the velocity vector has 6 more, the fixed base's)
   bool active_ = false;
   bool kinematics_current_ = false;  // update_kinematics ran since the last end_solve
+  bool factors_current_ = false;     // prepare_factors ran since the last end_solve
+  bool free_motion_stepped_ = false;  // step_free_motion ran since the last end_solve
 
   // Per dof: the armature and h D.
   Eigen::VectorXd armature_;
@@ -102,6 +121,15 @@ class MujocoJointInertia {
   std::vector<double> composite_mass_;
   std::vector<Eigen::Vector3d> composite_moment_;
   std::vector<Eigen::Matrix3d> composite_inertia_;
+  // Each link's own first moment m p and rotational inertia about the base's origin.
+  std::vector<Eigen::Vector3d> link_moment_;
+  std::vector<Eigen::Matrix3d> link_inertia_;
+  // The recursive Newton-Euler pass per link (world frame, about the base's origin): spatial
+  // velocity (angular, linear), spatial acceleration, and the force (moment, force) its subtree
+  // takes from its parent.
+  std::vector<Eigen::Vector3d> velocity_w_, velocity_v_;
+  std::vector<Eigen::Vector3d> acceleration_w_, acceleration_v_;
+  std::vector<Eigen::Vector3d> force_moment_, force_linear_;
 
   // A Cholesky factor L (L L^T = the matrix; row-major lower triangle, dofs square), written by
   // factor() and used by solve_in_place(): plain loops, as Eigen's dynamic-size triangular
@@ -129,6 +157,7 @@ class MujocoJointInertia {
   Eigen::VectorXd scratch_dv_;                 // dofs
   Eigen::VectorXd scratch_rhs_;                // dofs
   Eigen::VectorXd applied_;                    // a velocity change (6 + dofs)
+  Eigen::VectorXd free_force_;                 // tau - c (dofs)
 };
 
 }  // namespace nsr::sim

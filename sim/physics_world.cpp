@@ -293,6 +293,14 @@ void PhysicsWorld::remove_multibody_constraint(btMultiBodyConstraint* constraint
 
 btRigidBody& PhysicsWorld::rigid_body(BodyHandle body) { return *parts_->bodies.at(body.index); }
 
+void PhysicsWorld::add_free_motion(MujocoJointInertia* inertia) {
+  parts_->world.add_free_motion(inertia);
+}
+
+void PhysicsWorld::remove_free_motion(const MujocoJointInertia* inertia) {
+  parts_->world.remove_free_motion(inertia);
+}
+
 void PhysicsWorld::add_substep_listener(SubstepListener* listener) {
   listeners_.push_back(listener);
 }

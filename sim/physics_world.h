@@ -19,6 +19,8 @@ class btMultiBodyConstraint;
 
 namespace nsr::sim {
 
+class MujocoJointInertia;
+
 class CollisionDispatcher;
 class CollisionFilter;
 class MujocoContactSolver;
@@ -131,6 +133,10 @@ class PhysicsWorld {
   const CollisionDispatcher& collision_dispatcher() const;
   const MujocoContactSolver& contact_solver() const;
   MujocoContactSolver& contact_solver();
+  // Has `inertia` (not owned) step its multibody's free motion instead of Bullet's
+  // articulated-body pass (sim/multibody_world.h says when that is allowed).
+  void add_free_motion(MujocoJointInertia* inertia);
+  void remove_free_motion(const MujocoJointInertia* inertia);
 
   // ------------------------------------------------------------------ raw access for sim/
   btMultiBodyDynamicsWorld& bullet_world();
