@@ -8,6 +8,7 @@ add_library(nsr_sim
   fetch_task.cpp
   free_body_damping.cpp
   joint_damping_forces.cpp
+  joint_limit_constraint.cpp
   joint_spring_damper_constraint.cpp
   mesh_library.cpp
   mujoco_contact_solver.cpp

@@ -1,5 +1,8 @@
 #include "sim/fetch_robot.h"
 
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -204,9 +207,17 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
     joint_inertia_ = std::make_unique<MujocoJointInertia>(model_->multibody(), std::move(joints),
                                                           world_.settings().timestep_s);
     world_.contact_solver().add_joint_inertia(joint_inertia_.get());
-    // Its free motion too, where no row reads Bullet's articulated-body pass: the blocked
-    // gripper has no finger limits (Bullet's hard ones are the only such rows on the robot).
-    if (options_.block_gripper) {
+    // Its free motion too, where no row on the robot reads Bullet's articulated-body pass: its
+    // limits, drives and weld are the robot's own rows, and its contacts MuJoCo's wherever every
+    // link collider has MuJoCo's contact parameters.
+    const btMultiBody& multibody = model_->multibody();
+    bool mujoco_contacts_only = true;
+    for (int link = 0; link < multibody.getNumLinks(); ++link) {
+      const btCollisionObject* collider = multibody.getLink(link).m_collider;
+      if (collider != nullptr && world_.contact_solver().contact_body(collider) == nullptr)
+        mujoco_contacts_only = false;
+    }
+    if (mujoco_contacts_only) {
       world_.add_free_motion(joint_inertia_.get());
       free_motion_ = true;
     }

@@ -131,6 +131,9 @@ class FetchRobot {
   const RobotModel& model() const { return *model_; }
   RobotModel& model() { return *model_; }
   const FetchRobotOptions& options() const { return options_; }
+  // Whether MuJoCo's free motion replaces Bullet's articulated-body pass for the robot
+  // (PhysicsWorld::add_free_motion): the exact model, every collider with MuJoCo's contacts.
+  bool steps_free_motion() const { return free_motion_; }
 
   // The fixed gripper orientation held by the weld: +90 deg about world y, (w,x,y,z) =
   // (0.7071, 0, 0.7071, 0): gripper x points to world -z.

@@ -1,22 +1,35 @@
 #pragma once
-// Bullet's joint-limit constraint with a simulation-island id that works on a fixed base.
+// A joint's hard limits, as Bullet's btMultiBodyJointLimitConstraint makes them, but filled as the
+// robot's own rows (sim/robot_row_constraint): with MuJoCo's joint-space inertia where it is
+// active, and never reading Bullet's articulated-body pass (so that sim/multibody_world may skip
+// that pass for the robot).
+//
+// Per side, a row exists while the joint is at or past the limit (penetration p = q - lower, or
+// upper - q, <= 0): J = +1 (lower) or -1 (upper) on the joint's velocity, impulse in
+// [0, m_maxAppliedImpulse], cfm 0, and rhs = (-p erp / dt - J v) / A, Bullet's Baumgarte
+// correction without split impulse. With Bullet's M^-1 (no joint inertia active) the rows are
+// Bullet's bit for bit.
 
-#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
-
-#include "sim/island_id.h"
+#include "sim/robot_row_constraint.h"
 
 namespace nsr::sim {
 
-// btMultiBodyJointLimitConstraint takes its island id from the base collider first; the collider
-// of a fixed base is static and has no island (-1), so Bullet's island solver never matched the
-// constraint to the robot's island and the limit was not enforced. This reports the link's island.
-class JointLimitConstraint : public btMultiBodyJointLimitConstraint {
+class JointLimitConstraint : public RobotRowConstraint {
  public:
-  // Limits joint `link` of `body` to [lower, upper] (rad or m).
-  JointLimitConstraint(btMultiBody* body, int link, btScalar lower, btScalar upper)
-      : btMultiBodyJointLimitConstraint(body, link, lower, upper) {}
-  int getIslandIdA() const override { return multibody_island_id(*m_bodyA, m_linkA); }
-  int getIslandIdB() const override { return getIslandIdA(); }
+  // Limits the joint of Bullet link `link` of `robot` (velocity index `velocity_index`) to
+  // [lower, upper] (rad or m).
+  JointLimitConstraint(RobotModel& robot, int link, int velocity_index, double lower,
+                       double upper);
+
+  // ------------------------------------------------------------------ btMultiBodyConstraint
+  void finalizeMultiDof() override;
+  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                            const btContactSolverInfo& info) override;
+
+ private:
+  int velocity_index_;
+  double lower_;
+  double upper_;
 };
 
 }  // namespace nsr::sim

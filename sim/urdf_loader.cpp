@@ -548,7 +548,8 @@ std::unique_ptr<RobotModel> Loader::load() {
         if (info.lower > info.upper)
           fail("joint '" + joint.name + "'", "lower limit above upper limit");
         if (!info.soft_limits)
-          model->add_constraint(new JointLimitConstraint(multibody, link, info.lower, info.upper));
+          model->add_constraint(
+              new JointLimitConstraint(*model, link, info.velocity_index, info.lower, info.upper));
       }
     }
 

@@ -5,7 +5,7 @@
 //   listed in `locked_joints`) merge the child into its parent body, whose mass, centre of mass
 //   and inertia are combined; every URDF link stays available as a named frame;
 // - inertias come from the URDF (full tensor, diagonalised), never from the collision shapes;
-// - joint limits become btMultiBodyJointLimitConstraint (except soft_limit_joints, which the
+// - joint limits become sim/joint_limit_constraint (except soft_limit_joints, which the
 //   caller models); damping is recorded in JointInfo;
 // - mesh, box, cylinder and sphere geometry with origins and scale; meshes are collided as
 //   convex hulls; mesh paths are relative to the URDF or package://NAME/...;

@@ -321,5 +321,19 @@ TEST(FetchRobotDeterminism, SameActionsGiveIdenticalStates) {
   for (std::size_t i = 0; i < first.size(); ++i) ASSERT_EQ(first[i], second[i]) << "entry " << i;
 }
 
+// The exact model steps its own free motion (MuJoCo's, instead of Bullet's articulated-body pass)
+// with the gripper blocked or moving; the approximation keeps Bullet's.
+TEST(FetchRobotFreeMotion, ExactModelStepsItsOwn) {
+  for (const bool block_gripper : {false, true}) {
+    Scene scene(block_gripper);
+    EXPECT_TRUE(scene.robot.steps_free_motion()) << "block_gripper " << block_gripper;
+  }
+  PhysicsWorld world;
+  FetchRobotOptions approximate;
+  approximate.exact_mujoco_joints = false;
+  FetchRobot robot(world, approximate);
+  EXPECT_FALSE(robot.steps_free_motion());
+}
+
 }  // namespace
 }  // namespace nsr::sim
