@@ -33,6 +33,7 @@ void PrimalNewtonSolver::resize(int dofs, int rows) {
     mass_step_.resize(dofs);
     hessian_lower_.resize(static_cast<std::size_t>(dofs) * dofs);
     inverse_diagonal_.resize(dofs);
+    first_nonzero_.resize(dofs);
   }
   dofs_ = dofs;
   rows_ = rows;
@@ -88,13 +89,22 @@ bool PrimalNewtonSolver::factor_hessian() {
         H_a[nonzero_dof_[q]] += weighted * nonzero_value_[q];
     }
   }
+  // Each row's envelope: its first nonzero column. L has H's envelope (the fill stays within
+  // it), so entries before it are 0 and skipped: the bodies' blocks (the robot, each free body)
+  // are factored apart where no row couples them.
+  for (int a = 0; a < n; ++a) {
+    int first = 0;
+    while (first < a && H[a * n + first] == 0.0) ++first;
+    first_nonzero_[a] = first;
+  }
   // Cholesky-Banachiewicz in place, row by row: L_ab = (H_ab - sum_k<b L_ak L_bk) / L_bb.
   for (int a = 0; a < n; ++a) {
     double* L_a = H + a * n;
-    for (int b = 0; b <= a; ++b) {
+    for (int b = first_nonzero_[a]; b <= a; ++b) {
       const double* L_b = H + b * n;
       double sum = L_a[b];
-      for (int k = 0; k < b; ++k) sum -= L_a[k] * L_b[k];
+      for (int k = std::max(first_nonzero_[a], first_nonzero_[b]); k < b; ++k)
+        sum -= L_a[k] * L_b[k];
       if (a == b) {
         if (!(sum > 0.0)) return false;
         L_a[a] = std::sqrt(sum);
@@ -110,15 +120,14 @@ bool PrimalNewtonSolver::factor_hessian() {
 void PrimalNewtonSolver::solve_hessian(double* v) const {
   const int n = dofs_;
   const double* L = hessian_lower_.data();
-  for (int a = 0; a < n; ++a) {  // L y = v
+  for (int a = 0; a < n; ++a) {  // L y = v, within the envelope
     double sum = v[a];
-    for (int k = 0; k < a; ++k) sum -= L[a * n + k] * v[k];
+    for (int k = first_nonzero_[a]; k < a; ++k) sum -= L[a * n + k] * v[k];
     v[a] = sum * inverse_diagonal_[a];
   }
-  for (int a = n - 1; a >= 0; --a) {  // L^T z = y
-    double sum = v[a];
-    for (int k = a + 1; k < n; ++k) sum -= L[k * n + a] * v[k];
-    v[a] = sum * inverse_diagonal_[a];
+  for (int a = n - 1; a >= 0; --a) {  // L^T z = y, by rows: z_a, then its terms in the rows above
+    v[a] *= inverse_diagonal_[a];
+    for (int b = first_nonzero_[a]; b < a; ++b) v[b] -= L[a * n + b] * v[a];
   }
 }
 

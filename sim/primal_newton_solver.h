@@ -62,6 +62,7 @@ class PrimalNewtonSolver {
   std::vector<double> nonzero_value_;  // the entries of nonzero_dof_
   std::vector<double> hessian_lower_;  // n x n row-major: H's lower triangle, then its factor L
   std::vector<double> inverse_diagonal_;  // 1 / L_ii
+  std::vector<int> first_nonzero_;        // per row of H (and L): its first nonzero column
   Eigen::VectorXd impulses_;
   Eigen::VectorXd active_;        // 1 where a row is inside its bounds, else 0
   Eigen::VectorXd row_velocity_;  // J x

@@ -99,6 +99,35 @@ TEST(PrimalNewtonSolver, AgreesWithConvergedSequentialImpulses) {
   EXPECT_LT((lambda - problem.impulses()).norm(), 1e-8 * (1.0 + lambda.norm()));
 }
 
+TEST(PrimalNewtonSolver, BodiesCoupledByFewRowsAreSolvedExactly) {
+  // As a robot and a free cube: M block diagonal (dofs 0-12 and 13-18, the cube's linear dofs
+  // diagonal), most rows on one block, two rows coupling both. The Hessian's envelope then skips
+  // the zero blocks; the minimiser still satisfies every row and the balance.
+  for (unsigned seed = 0; seed < 10; ++seed) {
+    PrimalNewtonSolver problem = random_problem(19, 30, 100 + seed);
+    problem.mass.block(0, 13, 13, 6).setZero();
+    problem.mass.block(13, 0, 6, 13).setZero();
+    problem.mass.block(13, 13, 3, 3) = 2.0 * Eigen::Matrix3d::Identity();
+    problem.mass.block(13, 16, 3, 3).setZero();
+    problem.mass.block(16, 13, 3, 3).setZero();
+    for (int i = 0; i < problem.rows(); ++i) {
+      if (i < 2) continue;  // the coupling rows
+      if (i % 2 == 0)
+        problem.jacobian.block(i, 13, 1, 6).setZero();  // a robot row
+      else
+        problem.jacobian.block(i, 0, 1, 13).setZero();  // a cube row
+    }
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(19);
+    EXPECT_LT(problem.solve(x, 50), 50) << "seed " << seed;
+    expect_optimal(problem, x, 1e-9);
+    // Without the coupling rows the two blocks are independent: each solves alone.
+    problem.jacobian.topRows(2).setZero();
+    Eigen::VectorXd apart = Eigen::VectorXd::Zero(19);
+    problem.solve(apart, 50);
+    expect_optimal(problem, apart, 1e-9);
+  }
+}
+
 TEST(PrimalNewtonSolver, StartsFromAWarmStart) {
   // From the minimiser it stays there, in one iteration.
   PrimalNewtonSolver problem = random_problem(12, 20, 3);
