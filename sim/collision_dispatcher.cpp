@@ -193,11 +193,11 @@ class CollisionDispatcher::ApartPairAlgorithm : public btCollisionAlgorithm {
  private:
   CollisionDispatcher& dispatcher_;
   btCollisionAlgorithm* inner_;
-  bool apart_ = false;         // skipping, while the two stay within horizon_m_ of p0/q0
-  double horizon_m_ = 0.0;     // how far they may move in all before they may touch
-  int cooldown_ = 0;           // substeps before the next measurement of a near pair
-  btTransform X0_a_, X0_b_;    // the two colliders' poses when the distance was measured
-  double disc_a_ = 0.0;        // and their shapes' angular motion discs (bounding radii)
+  bool apart_ = false;       // skipping, while the two stay within horizon_m_ of p0/q0
+  double horizon_m_ = 0.0;   // how far they may move in all before they may touch
+  int cooldown_ = 0;         // substeps before the next measurement of a near pair
+  btTransform X0_a_, X0_b_;  // the two colliders' poses when the distance was measured
+  double disc_a_ = 0.0;      // and their shapes' angular motion discs (bounding radii)
   double disc_b_ = 0.0;
   btManifoldArray manifolds_;  // scratch
 };

@@ -18,8 +18,7 @@ class JointLimitConstraint : public RobotRowConstraint {
  public:
   // Limits the joint of Bullet link `link` of `robot` (velocity index `velocity_index`) to
   // [lower, upper] (rad or m).
-  JointLimitConstraint(RobotModel& robot, int link, int velocity_index, double lower,
-                       double upper);
+  JointLimitConstraint(RobotModel& robot, int link, int velocity_index, double lower, double upper);
 
   // ------------------------------------------------------------------ btMultiBodyConstraint
   void finalizeMultiDof() override;

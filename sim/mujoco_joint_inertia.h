@@ -102,8 +102,8 @@ class MujocoJointInertia {
   btMultiBody& multibody_;
   int dofs_;  // the multibody's dofs (the velocity vector has 6 more, the fixed base's)
   bool active_ = false;
-  bool kinematics_current_ = false;  // update_kinematics ran since the last end_solve
-  bool factors_current_ = false;     // prepare_factors ran since the last end_solve
+  bool kinematics_current_ = false;   // update_kinematics ran since the last end_solve
+  bool factors_current_ = false;      // prepare_factors ran since the last end_solve
   bool free_motion_stepped_ = false;  // step_free_motion ran since the last end_solve
 
   // Per dof: the armature and h D.

@@ -18,10 +18,9 @@ void MultiBodyWorld::solveExternalForces(btContactSolverInfo& solverInfo) {
   // Bullet's pass (with its set-up of the substep's constraints) over the other multibodies:
   // ours are out of its list for the call, in the same order as before after it.
   const auto stepped_here = [&](const btMultiBody* multibody) {
-    return std::any_of(free_motions_.begin(), free_motions_.end(),
-                       [&](const MujocoJointInertia* inertia) {
-                         return &inertia->multibody() == multibody;
-                       });
+    return std::any_of(
+        free_motions_.begin(), free_motions_.end(),
+        [&](const MujocoJointInertia* inertia) { return &inertia->multibody() == multibody; });
   };
   all_multibodies_ = m_multiBodies;
   m_multiBodies.resize(0);

@@ -18,8 +18,8 @@
 #include "sim/bullet_conversions.h"
 #include "sim/collision_dispatcher.h"
 #include "sim/collision_filter.h"
-#include "sim/multibody_world.h"
 #include "sim/mujoco_contact_solver.h"
+#include "sim/multibody_world.h"
 
 namespace nsr::sim {
 

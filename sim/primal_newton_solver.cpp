@@ -85,8 +85,7 @@ bool PrimalNewtonSolver::factor_hessian() {
     for (int p = row_begin_[i]; p < row_begin_[i + 1]; ++p) {
       double* H_a = H + nonzero_dof_[p] * n;
       const double weighted = stiffness[i] * nonzero_value_[p];
-      for (int q = row_begin_[i]; q <= p; ++q)
-        H_a[nonzero_dof_[q]] += weighted * nonzero_value_[q];
+      for (int q = row_begin_[i]; q <= p; ++q) H_a[nonzero_dof_[q]] += weighted * nonzero_value_[q];
     }
   }
   // Each row's envelope: its first nonzero column. L has H's envelope (the fill stays within
@@ -188,7 +187,8 @@ int PrimalNewtonSolver::solve(Eigen::VectorXd& x, int max_iterations) {
     // iteration that would only confirm it. Else converged once the step is negligible.
     bool same_pieces = search_converged;
     for (int i = 0; same_pieces && i < r; ++i)
-      same_pieces = trial_active_[i] == active_[i] && (active_[i] != 0.0 || trial_[i] == impulses_[i]);
+      same_pieces =
+          trial_active_[i] == active_[i] && (active_[i] != 0.0 || trial_[i] == impulses_[i]);
     if (same_pieces || std::abs(a) * step_.norm() <= 1e-13 * (1.0 + x.norm())) {
       ++iteration;
       break;

@@ -57,10 +57,10 @@ class PrimalNewtonSolver {
 
   int dofs_ = 0;
   int rows_ = 0;
-  std::vector<int> row_begin_;         // r + 1
-  std::vector<int> nonzero_dof_;       // grows to the largest r x n seen
-  std::vector<double> nonzero_value_;  // the entries of nonzero_dof_
-  std::vector<double> hessian_lower_;  // n x n row-major: H's lower triangle, then its factor L
+  std::vector<int> row_begin_;            // r + 1
+  std::vector<int> nonzero_dof_;          // grows to the largest r x n seen
+  std::vector<double> nonzero_value_;     // the entries of nonzero_dof_
+  std::vector<double> hessian_lower_;     // n x n row-major: H's lower triangle, then its factor L
   std::vector<double> inverse_diagonal_;  // 1 / L_ii
   std::vector<int> first_nonzero_;        // per row of H (and L): its first nonzero column
   Eigen::VectorXd impulses_;

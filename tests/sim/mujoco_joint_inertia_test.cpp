@@ -103,46 +103,47 @@ TEST(MujocoJointInertia, FreeForceIsBulletsArticulatedBodyPass) {
   // pass (gravity and a push as link forces, the joint torques, the velocity terms) at a moving
   // state.
   for (const char* task : {"FetchPickAndPlace", "FetchReach"}) {
-  SCOPED_TRACE(task);
-  std::unique_ptr<FetchEnv> env = make_fetch_env(task);
-  for (int i = 0; i < 3; ++i) env->step(Eigen::Vector4d(0.9, -0.6, 0.4, -0.8));
-  RobotModel& model = env->robot().model();
-  btMultiBody& body = model.multibody();
-  const int size = 6 + body.getNumDofs();
-  const int dofs = body.getNumDofs();
-  // Fast joint velocities (the velocity terms count) and a torque on every joint.
-  std::vector<btScalar> velocities(body.getVelocityVector(), body.getVelocityVector() + size);
-  for (int k = 0; k < dofs; ++k) velocities[6 + k] += 0.7 * std::sin(1.3 * k + 0.4);
-  for (int k = 0; k < size; ++k) const_cast<btScalar*>(body.getVelocityVector())[k] = velocities[k];
-  body.clearForcesAndTorques();
-  for (int link = 0; link < body.getNumLinks(); ++link)
-    if (body.getLink(link).m_dofCount == 1) body.addJointTorque(link, 3.0 * std::cos(0.7 * link));
+    SCOPED_TRACE(task);
+    std::unique_ptr<FetchEnv> env = make_fetch_env(task);
+    for (int i = 0; i < 3; ++i) env->step(Eigen::Vector4d(0.9, -0.6, 0.4, -0.8));
+    RobotModel& model = env->robot().model();
+    btMultiBody& body = model.multibody();
+    const int size = 6 + body.getNumDofs();
+    const int dofs = body.getNumDofs();
+    // Fast joint velocities (the velocity terms count) and a torque on every joint.
+    std::vector<btScalar> velocities(body.getVelocityVector(), body.getVelocityVector() + size);
+    for (int k = 0; k < dofs; ++k) velocities[6 + k] += 0.7 * std::sin(1.3 * k + 0.4);
+    for (int k = 0; k < size; ++k)
+      const_cast<btScalar*>(body.getVelocityVector())[k] = velocities[k];
+    body.clearForcesAndTorques();
+    for (int link = 0; link < body.getNumLinks(); ++link)
+      if (body.getLink(link).m_dofCount == 1) body.addJointTorque(link, 3.0 * std::cos(0.7 * link));
 
-  // Gravity as each link's force (as Bullet's applyGravity adds it), and a push on one link.
-  for (int link = 0; link < body.getNumLinks(); ++link)
-    body.addLinkForce(link, btVector3(0, 0, -9.81) * body.getLinkMass(link));
-  body.addLinkForce(body.getNumLinks() - 1, btVector3(4.0, -2.0, 1.0));
-  body.addLinkTorque(body.getNumLinks() - 1, btVector3(0.3, 0.2, -0.5));
+    // Gravity as each link's force (as Bullet's applyGravity adds it), and a push on one link.
+    for (int link = 0; link < body.getNumLinks(); ++link)
+      body.addLinkForce(link, btVector3(0, 0, -9.81) * body.getLinkMass(link));
+    body.addLinkForce(body.getNumLinks() - 1, btVector3(4.0, -2.0, 1.0));
+    body.addLinkTorque(body.getNumLinks() - 1, btVector3(0.3, 0.2, -0.5));
 
-  MujocoJointInertia inertia(body, arm_joints(model, 1.0, 50.0), 0.002);
-  inertia.begin_solve(velocities);  // M at this configuration; the velocities unchanged
-  Eigen::VectorXd ours(dofs);
-  inertia.free_force(ours);
+    MujocoJointInertia inertia(body, arm_joints(model, 1.0, 50.0), 0.002);
+    inertia.begin_solve(velocities);  // M at this configuration; the velocities unchanged
+    Eigen::VectorXd ours(dofs);
+    inertia.free_force(ours);
 
-  // Bullet: one pass of 10 ms, then M (v1 - v0) / dt.
-  btAlignedObjectArray<btScalar> scratch_r;
-  btAlignedObjectArray<btVector3> scratch_v;
-  btAlignedObjectArray<btMatrix3x3> scratch_m;
-  const double dt = 0.01;
-  body.computeAccelerationsArticulatedBodyAlgorithmMultiDof(dt, scratch_r, scratch_v, scratch_m,
-                                                            false, false, false);
-  Eigen::VectorXd acceleration(dofs);
-  for (int k = 0; k < dofs; ++k)
-    acceleration[k] = (body.getVelocityVector()[6 + k] - velocities[6 + k]) / dt;
-  const Eigen::VectorXd bullet = inertia.mass_matrix() * acceleration;
-  EXPECT_GT(bullet.cwiseAbs().maxCoeff(), 1.0);  // the comparison has something to compare
-  for (int k = 0; k < dofs; ++k)
-    EXPECT_NEAR(ours[k], bullet[k], 1e-10 * (1.0 + bullet.cwiseAbs().maxCoeff())) << "dof " << k;
+    // Bullet: one pass of 10 ms, then M (v1 - v0) / dt.
+    btAlignedObjectArray<btScalar> scratch_r;
+    btAlignedObjectArray<btVector3> scratch_v;
+    btAlignedObjectArray<btMatrix3x3> scratch_m;
+    const double dt = 0.01;
+    body.computeAccelerationsArticulatedBodyAlgorithmMultiDof(dt, scratch_r, scratch_v, scratch_m,
+                                                              false, false, false);
+    Eigen::VectorXd acceleration(dofs);
+    for (int k = 0; k < dofs; ++k)
+      acceleration[k] = (body.getVelocityVector()[6 + k] - velocities[6 + k]) / dt;
+    const Eigen::VectorXd bullet = inertia.mass_matrix() * acceleration;
+    EXPECT_GT(bullet.cwiseAbs().maxCoeff(), 1.0);  // the comparison has something to compare
+    for (int k = 0; k < dofs; ++k)
+      EXPECT_NEAR(ours[k], bullet[k], 1e-10 * (1.0 + bullet.cwiseAbs().maxCoeff())) << "dof " << k;
   }
 }
 
