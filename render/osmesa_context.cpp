@@ -1,18 +1,21 @@
-// The OSMesa context (see osmesa_context.h). This is the only file that includes OSMesa's
-// header (which brings GL/gl.h, incompatible with GL/glcorearb.h of gl_api.h in one file).
+// The OSMesa context (see osmesa_context.h), on the OSMesa functions of osmesa_library (libOSMesa
+// loaded at run time by the first context). With osmesa_library, the only file that includes
+// OSMesa's header (which brings GL/gl.h, incompatible with GL/glcorearb.h of gl_api.h).
 
 #include "render/osmesa_context.h"
 
-#include <GL/osmesa.h>
-
 #include <stdexcept>
 #include <string>
+
+#include "render/osmesa_library.h"
 
 namespace nsr::render {
 namespace {
 
 // OSMesaGetProcAddress in the shape of a GlProcLoader.
-void* osmesa_proc(const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); }
+void* osmesa_proc(const char* name) {
+  return reinterpret_cast<void*>(osmesa_library().OSMesaGetProcAddress(name));
+}
 
 }  // namespace
 
@@ -40,7 +43,8 @@ OsmesaContext::OsmesaContext(int width, int height)
                             OSMESA_CONTEXT_MINOR_VERSION,
                             3,
                             0};
-  handle_->context = OSMesaCreateContextAttribs(attributes, nullptr);
+  const OsmesaLibrary& osmesa = osmesa_library();  // loads libOSMesa on the first context
+  handle_->context = osmesa.OSMesaCreateContextAttribs(attributes, nullptr);
   if (handle_->context == nullptr)
     throw std::runtime_error(
         "OSMesa: cannot create an OpenGL 3.3 core context (is Mesa's llvmpipe available?)");
@@ -49,17 +53,19 @@ OsmesaContext::OsmesaContext(int width, int height)
     make_current();
     gl_ = load_gl_api(&osmesa_proc);
   } catch (...) {
-    OSMesaDestroyContext(handle_->context);
+    osmesa.OSMesaDestroyContext(handle_->context);
     throw;
   }
 }
 
 OsmesaContext::~OsmesaContext() {
-  if (handle_ && handle_->context) OSMesaDestroyContext(handle_->context);
+  // A context exists only once osmesa_library() has loaded.
+  if (handle_ && handle_->context) osmesa_library().OSMesaDestroyContext(handle_->context);
 }
 
 void OsmesaContext::make_current() {
-  if (!OSMesaMakeCurrent(handle_->context, buffer_.data(), GL_UNSIGNED_BYTE, width_, height_))
+  if (!osmesa_library().OSMesaMakeCurrent(handle_->context, buffer_.data(), GL_UNSIGNED_BYTE,
+                                          width_, height_))
     throw std::runtime_error("OSMesa: cannot make the context current with a " +
                              std::to_string(width_) + "x" + std::to_string(height_) + " buffer");
 }

@@ -1,6 +1,7 @@
 #pragma once
 // An off-screen OpenGL 3.3 core context of OSMesa (Mesa's llvmpipe, on the CPU) with its own
-// RGBA8 colour buffer, and the GL functions loaded from it.
+// RGBA8 colour buffer, and the GL functions loaded from it. libOSMesa is not linked: the first
+// context loads it (render/osmesa_library.h), so processes that never render never load it.
 
 #include <memory>
 #include <vector>
@@ -15,7 +16,8 @@ class OsmesaContext {
  public:
   // Creates a core-profile context of OpenGL 3.3 or later with a width x height RGBA8 buffer
   // (24-bit depth) and makes it current; throws std::runtime_error with a one-line message when
-  // OSMesa cannot, or std::invalid_argument on a size below 1.
+  // libOSMesa cannot be loaded or OSMesa cannot create the context, or std::invalid_argument on a
+  // size below 1.
   OsmesaContext(int width, int height);
   ~OsmesaContext();
   OsmesaContext(const OsmesaContext&) = delete;

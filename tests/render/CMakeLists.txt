@@ -1,5 +1,5 @@
 # tests/render/: the off-screen renderer (OSMesa) on scenes of the Fetch tasks, `nsr snapshot`,
-# the video encoder, the bitmap font and captions.
+# the video encoder, the bitmap font, captions, and OSMesa and FFmpeg loaded on first use only.
 find_package(PNG REQUIRED)
 
 nsr_add_test(scene_renderer_test scene_renderer_test.cpp)
@@ -21,3 +21,13 @@ target_link_libraries(caption_test PRIVATE nsr_render)
 # The CPU post-process anti-aliasing of frames.
 nsr_add_test(antialiasing_test antialiasing_test.cpp)
 target_link_libraries(antialiasing_test PRIVATE nsr_render)
+
+# OSMesa and FFmpeg loaded at run time: not at start-up, on first use; the loader's errors.
+nsr_add_test(shared_library_test shared_library_test.cpp)
+target_link_libraries(shared_library_test PRIVATE nsr_render GTest::gmock)
+
+nsr_add_test(osmesa_library_test osmesa_library_test.cpp)
+target_link_libraries(osmesa_library_test PRIVATE nsr_render)
+
+nsr_add_test(ffmpeg_library_test ffmpeg_library_test.cpp)
+target_link_libraries(ffmpeg_library_test PRIVATE nsr_render)
