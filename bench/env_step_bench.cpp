@@ -1,7 +1,7 @@
 // Speed of the simulated Fetch: one physics substep and one env step (20 substeps) with the
-// robot, the table and a free 5 cm cube, under random actions with a reset every 50 steps, as
-// the MuJoCo baseline of reference-numbers.md section 10.1 was measured (Push: 1403 env steps/s
-// on one core of this machine kind).
+// robot, the table and a free 5 cm cube, under random actions with a reset every 50 steps. The
+// ratio to MuJoCo is task_step_bench's (the tasks' own scenes, against MuJoCo measured on the
+// same machine).
 //
 //   ./build/bench/env_step_bench            (or --benchmark_filter=EnvStep)
 
@@ -20,9 +20,6 @@ using nsr::sim::FetchRobot;
 using nsr::sim::FetchRobotOptions;
 using nsr::sim::JointState;
 using nsr::sim::PhysicsWorld;
-
-// MuJoCo's Push scene stepped in C, gym v1 semantics, one core (reference-numbers.md 10.1).
-constexpr double kMujocoPushEnvStepsPerSecond = 1403.0;
 
 // The Push scene: floor, table, a 2 kg cube and the robot after the benchmark's setup.
 struct PushScene {
@@ -100,8 +97,6 @@ void BM_EnvStep(benchmark::State& state) {
   }
   benchmark::DoNotOptimize(checksum);
   state.counters["env_steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
-  state.counters["x_mujoco_push_1403"] =
-      benchmark::Counter(steps / kMujocoPushEnvStepsPerSecond, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EnvStep)->Unit(benchmark::kMicrosecond)->MinTime(3.0);
 
