@@ -43,7 +43,9 @@ target_include_directories(nsr_sim PRIVATE ${urdfdom_INCLUDE_DIRS})
 # VectorEnv's worker threads.
 target_link_libraries(nsr_sim PUBLIC Threads::Threads)
 # RobotRowConstraint::fill_robot_row sums as Bullet's fillMultiBodyConstraint (built without FMA)
-# does, and MujocoContactSolver's sweep as its resolveSingleConstraintRowGeneric, so that both stay
+# does, JointLimitConstraint's right-hand side as btMultiBodyJointLimitConstraint's, and
+# MujocoContactSolver's sweep as its resolveSingleConstraintRowGeneric, so that they stay
 # bit-identical to Bullet's own.
-set_source_files_properties(robot_row_constraint.cpp mujoco_contact_solver_iteration.cpp
+set_source_files_properties(robot_row_constraint.cpp joint_limit_constraint.cpp
+                            mujoco_contact_solver_iteration.cpp
                             PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
