@@ -160,7 +160,9 @@ void MujocoJointInertia::factor(const Eigen::MatrixXd& matrix, Cholesky& cholesk
 
 void MujocoJointInertia::invert(const Cholesky& cholesky) {
   // X = L^-1 row by row (each row an independent sweep over the ones above it, which vectorises,
-  // unlike n sequential triangular solves), then (L L^T)^-1 = X^T X as n rank-one updates.
+  // unlike n sequential triangular solves), then (L L^T)^-1 = X^T X as n rank-one updates. X is
+  // lower triangular: row k is zero beyond entry k, so each sweep and update runs over the first
+  // k + 1 entries only (the terms left out add exact zeros: the result is the same bit for bit).
   const int n = dofs_;
   const double* L = cholesky.lower.data();
   double* X = scratch_lower_inverse_.data();
@@ -170,18 +172,18 @@ void MujocoJointInertia::invert(const Cholesky& cholesky) {
     for (int k = 0; k < i; ++k) {
       const double l = L[i * n + k];
       const double* x_k = X + k * n;
-      for (int j = 0; j < n; ++j) x_i[j] -= l * x_k[j];
+      for (int j = 0; j <= k; ++j) x_i[j] -= l * x_k[j];
     }
     const double scale = cholesky.inverse_diagonal[i];
-    for (int j = 0; j < n; ++j) x_i[j] *= scale;
+    for (int j = 0; j <= i; ++j) x_i[j] *= scale;
   }
   inverse_.setZero();
   for (int k = 0; k < n; ++k) {
     const double* x_k = X + k * n;
-    for (int j = 0; j < n; ++j) {
+    for (int j = 0; j <= k; ++j) {
       double* column = inverse_.col(j).data();
       const double x_kj = x_k[j];
-      for (int i = 0; i < n; ++i) column[i] += x_k[i] * x_kj;
+      for (int i = 0; i <= k; ++i) column[i] += x_k[i] * x_kj;
     }
   }
 }
