@@ -1,8 +1,5 @@
 #include "sim/fetch_robot.h"
 
-#include <BulletDynamics/Featherstone/btMultiBody.h>
-#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -207,20 +204,9 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
     joint_inertia_ = std::make_unique<MujocoJointInertia>(model_->multibody(), std::move(joints),
                                                           world_.settings().timestep_s);
     world_.contact_solver().add_joint_inertia(joint_inertia_.get());
-    // Its free motion too, where no row on the robot reads Bullet's articulated-body pass: its
-    // limits, drives and weld are the robot's own rows, and its contacts MuJoCo's wherever every
-    // link collider has MuJoCo's contact parameters.
-    const btMultiBody& multibody = model_->multibody();
-    bool mujoco_contacts_only = true;
-    for (int link = 0; link < multibody.getNumLinks(); ++link) {
-      const btCollisionObject* collider = multibody.getLink(link).m_collider;
-      if (collider != nullptr && world_.contact_solver().contact_body(collider) == nullptr)
-        mujoco_contacts_only = false;
-    }
-    if (mujoco_contacts_only) {
-      world_.add_free_motion(joint_inertia_.get());
-      free_motion_ = true;
-    }
+    // Its free motion too (the weld, drives and soft limits added below are the robot's own
+    // rows, as the loader's hard limits are).
+    free_motion_ = world_.add_free_motion(joint_inertia_.get());
   }
 
   // Fingers: MuJoCo position actuators (kp 30000) with the joints' damping, solved implicitly.

@@ -147,8 +147,8 @@ class FetchRobot {
   std::unique_ptr<JointDampingForces> arm_damping_;
   std::unique_ptr<MujocoJointInertia> joint_inertia_;     // exact_mujoco_joints only
   std::unique_ptr<SoftJointLimitConstraint> arm_limits_;  // MuJoCo's soft limits of the arm
-  bool free_motion_ =
-      false;  // joint_inertia_ steps the free motion (PhysicsWorld::add_free_motion)
+  // joint_inertia_ steps the free motion (PhysicsWorld::add_free_motion).
+  bool free_motion_ = false;
   std::unique_ptr<JointSpringDamperConstraint> finger_drive_;
   std::array<int, 7> arm_joint_indices_{};           // indices into model_->joints()
   std::array<int, 2> finger_joint_indices_{-1, -1};  // (r, l); -1 when blocked

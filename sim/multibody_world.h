@@ -14,8 +14,8 @@
 // Featherstone's algorithm, 13-19 % of a Fetch step): its MujocoJointInertia, which forms M for
 // the solve anyway, advances its velocities by (M + A)^-1 (tau - c) itself (the recursive
 // Newton-Euler bias; MuJoCo's free acceleration, with the armature). Only for a multibody none of
-// whose rows reads the articulated-body pass's caches: no Bullet joint-limit constraints and no
-// Bullet (non-MuJoCo) contacts on it.
+// whose rows reads the articulated-body pass's caches: only the robot's own rows
+// (RobotRowConstraint) and MuJoCo's contacts on it (PhysicsWorld::add_free_motion checks).
 
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 

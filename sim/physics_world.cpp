@@ -10,6 +10,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include <algorithm>
 #include <cmath>
@@ -19,7 +20,9 @@
 #include "sim/collision_dispatcher.h"
 #include "sim/collision_filter.h"
 #include "sim/mujoco_contact_solver.h"
+#include "sim/mujoco_joint_inertia.h"
 #include "sim/multibody_world.h"
+#include "sim/robot_row_constraint.h"
 
 namespace nsr::sim {
 
@@ -293,8 +296,21 @@ void PhysicsWorld::remove_multibody_constraint(btMultiBodyConstraint* constraint
 
 btRigidBody& PhysicsWorld::rigid_body(BodyHandle body) { return *parts_->bodies.at(body.index); }
 
-void PhysicsWorld::add_free_motion(MujocoJointInertia* inertia) {
+bool PhysicsWorld::add_free_motion(MujocoJointInertia* inertia) {
+  const btMultiBody& multibody = inertia->multibody();
+  for (int link = 0; link < multibody.getNumLinks(); ++link) {
+    const btCollisionObject* collider = multibody.getLink(link).m_collider;
+    if (collider != nullptr && parts_->solver.contact_body(collider) == nullptr) return false;
+  }
+  btMultiBodyDynamicsWorld& world = parts_->world;
+  for (int i = 0; i < world.getNumMultiBodyConstraints(); ++i) {
+    btMultiBodyConstraint* constraint = world.getMultiBodyConstraint(i);
+    const bool on_it =
+        constraint->getMultiBodyA() == &multibody || constraint->getMultiBodyB() == &multibody;
+    if (on_it && dynamic_cast<const RobotRowConstraint*>(constraint) == nullptr) return false;
+  }
   parts_->world.add_free_motion(inertia);
+  return true;
 }
 
 void PhysicsWorld::remove_free_motion(const MujocoJointInertia* inertia) {

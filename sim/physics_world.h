@@ -134,8 +134,11 @@ class PhysicsWorld {
   const MujocoContactSolver& contact_solver() const;
   MujocoContactSolver& contact_solver();
   // Has `inertia` (not owned) step its multibody's free motion instead of Bullet's
-  // articulated-body pass (sim/multibody_world.h says when that is allowed).
-  void add_free_motion(MujocoJointInertia* inertia);
+  // articulated-body pass (sim/multibody_world), where nothing on the multibody reads that pass:
+  // every link collider has MuJoCo's contacts (set_mujoco_contact) and every multibody constraint
+  // on it in the world is a RobotRowConstraint (constraints added later must be too). Returns
+  // whether it does; where not, Bullet's pass stays.
+  bool add_free_motion(MujocoJointInertia* inertia);
   void remove_free_motion(const MujocoJointInertia* inertia);
 
   // ------------------------------------------------------------------ raw access for sim/

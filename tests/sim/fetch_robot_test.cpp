@@ -5,6 +5,7 @@
 
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <gtest/gtest.h>
 
@@ -12,6 +13,7 @@
 #include <random>
 #include <set>
 
+#include "sim/mujoco_joint_inertia.h"
 #include "sim/physics_world.h"
 #include "sim/robot_model.h"
 
@@ -333,6 +335,24 @@ TEST(FetchRobotFreeMotion, ExactModelStepsItsOwn) {
   approximate.exact_mujoco_joints = false;
   FetchRobot robot(world, approximate);
   EXPECT_FALSE(robot.steps_free_motion());
+}
+
+// Where something on the robot reads Bullet's articulated-body pass, the world keeps that pass:
+// a Bullet joint-limit constraint on it, or a link collider without MuJoCo's contacts.
+TEST(FetchRobotFreeMotion, RefusedWhereARowReadsBulletsPass) {
+  Scene scene;
+  btMultiBody& body = scene.robot.model().multibody();
+  MujocoJointInertia inertia(body, {}, 0.002);
+  const JointInfo& finger =
+      scene.robot.model().joints()[scene.robot.model().joint_index("r_gripper_finger_joint")];
+  btMultiBodyJointLimitConstraint bullet_limit(&body, finger.bullet_link, 0.0, 0.05);
+  scene.world.add_multibody_constraint(&bullet_limit);
+  EXPECT_FALSE(scene.world.add_free_motion(&inertia));
+  scene.world.remove_multibody_constraint(&bullet_limit);
+  ASSERT_TRUE(scene.world.add_free_motion(&inertia));
+  scene.world.remove_free_motion(&inertia);
+  scene.world.forget_collision_object(body.getLink(finger.bullet_link).m_collider);
+  EXPECT_FALSE(scene.world.add_free_motion(&inertia));
 }
 
 }  // namespace
