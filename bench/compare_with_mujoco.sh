@@ -28,8 +28,12 @@ bench=$root/build/bench/task_step_bench
 for program in "$nsr" "$bench"; do
   [[ -x $program ]] || { echo "compare_with_mujoco.sh: $program is not built (cmake --build build)" >&2; exit 2; }
 done
-if (( steps < 50 || steps % 50 != 0 )); then
+if [[ ! $steps =~ ^[0-9]+$ ]] || (( steps < 50 || steps % 50 != 0 )); then
   echo "compare_with_mujoco.sh: STEPS must be a positive multiple of 50 (got $steps)" >&2
+  exit 2
+fi
+if [[ ! $repeats =~ ^[1-9][0-9]*$ ]]; then
+  echo "compare_with_mujoco.sh: REPEATS must be a positive integer (got $repeats)" >&2
   exit 2
 fi
 

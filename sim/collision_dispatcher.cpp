@@ -193,7 +193,7 @@ class CollisionDispatcher::ApartPairAlgorithm : public btCollisionAlgorithm {
  private:
   CollisionDispatcher& dispatcher_;
   btCollisionAlgorithm* inner_;
-  bool apart_ = false;       // skipping, while the two stay within horizon_m_ of p0/q0
+  bool apart_ = false;       // skipping, while the two stay within horizon_m_ of X0_a_/X0_b_
   double horizon_m_ = 0.0;   // how far they may move in all before they may touch
   int cooldown_ = 0;         // substeps before the next measurement of a near pair
   btTransform X0_a_, X0_b_;  // the two colliders' poses when the distance was measured
