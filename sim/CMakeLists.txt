@@ -14,6 +14,7 @@ add_library(nsr_sim
   mujoco_contact_solver.cpp
   mujoco_contact_solver_iteration.cpp
   mujoco_contact_solver_newton.cpp
+  mujoco_convex_collision.cpp
   mujoco_joint_inertia.cpp
   multibody_world.cpp
   physics_world.cpp
@@ -25,7 +26,6 @@ add_library(nsr_sim
   robot_model.cpp
   scripted_policy.cpp
   simulator_fingerprint.cpp
-  single_point_contact.cpp
   soft_constraint.cpp
   soft_joint_limit_constraint.cpp
   soft_weld_constraint.cpp

@@ -203,18 +203,19 @@ class CollisionDispatcher::ApartPairAlgorithm : public btCollisionAlgorithm {
 };
 
 // ---------------------------------------------------------------------------------------------
-// A MuJoCo plane-mesh pair's algorithm: one empty manifold
+// The algorithm of a pair whose contacts the solver makes itself: one empty manifold
 // ---------------------------------------------------------------------------------------------
 
-class CollisionDispatcher::PlaneMeshPairAlgorithm : public btCollisionAlgorithm {
+class CollisionDispatcher::OwnContactsPairAlgorithm : public btCollisionAlgorithm {
  public:
-  PlaneMeshPairAlgorithm(CollisionDispatcher& dispatcher, const btCollisionObject* a,
-                         const btCollisionObject* b)
+  OwnContactsPairAlgorithm(CollisionDispatcher& dispatcher, const btCollisionObject* a,
+                           const btCollisionObject* b)
       : btCollisionAlgorithm(btCollisionAlgorithmConstructionInfo(&dispatcher, 0)),
         manifold_(dispatcher.getNewManifold(a, b)) {}
-  ~PlaneMeshPairAlgorithm() override { m_dispatcher->releaseManifold(manifold_); }
+  ~OwnContactsPairAlgorithm() override { m_dispatcher->releaseManifold(manifold_); }
 
-  // The solver makes the pair's contacts (MujocoContactSolver::add_plane_mesh_contacts).
+  // The solver makes the pair's contacts (MujocoContactSolver::add_plane_mesh_contacts,
+  // add_convex_contacts).
   void processCollision(const btCollisionObjectWrapper*, const btCollisionObjectWrapper*,
                         const btDispatcherInfo&, btManifoldResult*) override {}
   btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&,
@@ -253,9 +254,9 @@ void CollisionDispatcher::near_callback(btBroadphasePair& pair, btCollisionDispa
   // btAlignedAlloc's (the pool's blocks are sized for Bullet's own algorithms and its allocate
   // does not check the size in a release build).
   if (pair.m_algorithm == nullptr) {
-    if (self.solver_ != nullptr && self.solver_->is_plane_mesh_pair(a, b)) {
-      void* memory = btAlignedAlloc(sizeof(PlaneMeshPairAlgorithm), 16);
-      pair.m_algorithm = new (memory) PlaneMeshPairAlgorithm(self, a, b);
+    if (self.solver_ != nullptr && self.solver_->makes_own_contacts(a, b)) {
+      void* memory = btAlignedAlloc(sizeof(OwnContactsPairAlgorithm), 16);
+      pair.m_algorithm = new (memory) OwnContactsPairAlgorithm(self, a, b);
     } else if (btCollisionAlgorithm* inner =
                    self.findAlgorithm(&wrap_a, &wrap_b, nullptr, BT_CONTACT_POINT_ALGORITHMS)) {
       void* memory = btAlignedAlloc(sizeof(ApartPairAlgorithm), 16);

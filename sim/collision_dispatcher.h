@@ -25,8 +25,8 @@ class CollisionDispatcher : public btCollisionDispatcher {
  public:
   explicit CollisionDispatcher(btCollisionConfiguration* configuration);
 
-  // The solver whose contact bodies say which pairs are MuJoCo plane-mesh pairs (not owned; until
-  // it is set, every pair is Bullet's).
+  // The solver whose contact bodies say which pairs it makes the contacts of itself (MuJoCo's
+  // plane-mesh and convex pairs; not owned; until it is set, every pair is Bullet's).
   void set_contact_solver(const MujocoContactSolver* solver) { solver_ = solver; }
 
   // ------------------------------------------------------------------ counts, for tests
@@ -38,7 +38,7 @@ class CollisionDispatcher : public btCollisionDispatcher {
 
  private:
   class ApartPairAlgorithm;
-  class PlaneMeshPairAlgorithm;
+  class OwnContactsPairAlgorithm;
 
   // Bullet's defaultNearCallback with the pair's algorithm wrapped (see above).
   static void near_callback(btBroadphasePair& pair, btCollisionDispatcher& dispatcher,

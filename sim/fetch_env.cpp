@@ -103,6 +103,8 @@ FetchEnv::FetchEnv(const FetchTaskConfig& config, const std::string& urdf_path) 
   initial_joints_ = robot_->model().joint_state();
   if (config_.has_object) {
     initial_object_pose_ = world_->body_pose(object_);
+    initial_object_velocity_ = world_->body_linear_velocity(object_);
+    initial_object_angular_velocity_ = world_->body_angular_velocity(object_);
     height_offset_ = initial_object_pose_.translation().z();
   }
   goal_ = initial_gripper_xpos_;
@@ -110,7 +112,6 @@ FetchEnv::FetchEnv(const FetchTaskConfig& config, const std::string& urdf_path) 
 }
 
 FetchEnv::~FetchEnv() {
-  puck_table_contact_.reset();  // before the world they live in
   object_damping_.reset();
   robot_.reset();
   world_.reset();
@@ -132,8 +133,7 @@ void FetchEnv::build_scene(const std::string& urdf_path) {
   table_surface.sliding_friction = table.friction;
   table_surface.mujoco_contact = ContactMaterial{};
   table_surface.mujoco_contact->friction[0] = table.friction;
-  const BodyHandle table_body =
-      world_->add_static_box(table.centre, table.half_extents, table_surface);
+  world_->add_static_box(table.centre, table.half_extents, table_surface);
 
   if (config_.has_object) {
     SurfaceProperties object_surface;
@@ -148,20 +148,9 @@ void FetchEnv::build_scene(const std::string& urdf_path) {
                                          kObjectMass_kg, object_surface);
     object_damping_ = std::make_unique<FreeBodyDamping>(*world_, world_->rigid_body(object_),
                                                         kObjectJointDamping);
-    // MuJoCo collides the puck with the table as two convex shapes, one contact point: the puck
-    // rests on one point of its rim, rocking, 6 mm sunk (sim/single_point_contact.h).
-    if (config_.kind == FetchTaskKind::kSlide) {
-      SinglePointContactGeometry geometry;
-      geometry.cylinder_radius_m = kPuckRadius_m;
-      geometry.cylinder_half_height_m = kPuckHalfHeight_m;
-      geometry.box_half_extents_m = table.half_extents;
-      SinglePointContactParameters parameters;
-      parameters.friction = std::max(table.friction, object_surface.sliding_friction);
-      parameters.cylinder_damping = kObjectJointDamping;
-      puck_table_contact_ = std::make_unique<SinglePointContact>(
-          *world_, world_->rigid_body(object_), world_->rigid_body(table_body), geometry,
-          parameters);
-    }
+    // MuJoCo collides the puck with the table and the fingers as two convex shapes, one MPR
+    // contact per pair: the puck rests on one point of its rim, rocking, 6 mm sunk
+    // (sim/mujoco_convex_collision.h); the contact solver makes those contacts itself.
   }
 
   FetchRobotOptions options;
@@ -227,6 +216,9 @@ const rl::GoalObservation& FetchEnv::reset(std::optional<std::uint64_t> seed,
     Eigen::Isometry3d X_WO = initial_object_pose_;
     X_WO.translation().head<2>() = object_xy;
     world_->set_body_pose(object_, X_WO);
+    // The benchmark restores the post-setup qvel with the rest of the state: a puck still
+    // rocking at the end of the setup rocks on at the start of every episode.
+    world_->set_body_velocity(object_, initial_object_velocity_, initial_object_angular_velocity_);
   }
   world_->reset_collision_state();
 

@@ -16,7 +16,6 @@
 #include "sim/physics_world.h"
 #include "sim/robot_model.h"
 #include "sim/scene_snapshot.h"
-#include "sim/single_point_contact.h"
 
 namespace nsr::sim {
 
@@ -100,10 +99,12 @@ class FetchEnv : public rl::GoalEnv {
   std::unique_ptr<PhysicsWorld> world_;
   std::unique_ptr<FetchRobot> robot_;
   BodyHandle object_;
+  // The object's velocities after the setup (world; a reset restores them, as the benchmark's
+  // restores the post-setup qvel).
+  Eigen::Vector3d initial_object_velocity_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d initial_object_angular_velocity_ = Eigen::Vector3d::Zero();
   // The object's free-joint damping (MuJoCo's damping 0.01).
   std::unique_ptr<FreeBodyDamping> object_damping_;
-  // Slide: MuJoCo's single-point contact of the puck on the table (in place of Bullet's).
-  std::unique_ptr<SinglePointContact> puck_table_contact_;
   std::mt19937_64 rng_;
   // The robot's joint state before setup (as loaded, at rest), where the gripper_xy override's
   // pull starts.

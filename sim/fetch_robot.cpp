@@ -67,6 +67,16 @@ constexpr std::array<const char*, 3> kBaseSlideJointNames = {"base_slide_x", "ba
 // (0.14) would make their contacts 2.5 times as soft as MuJoCo's.
 constexpr double kBenchmarkRightFingerInverseWeight = 0.0567499102;
 constexpr double kBenchmarkLeftFingerInverseWeight = 0.056724568;
+// The finger joints (r, l).
+constexpr std::array<const char*, 2> kFingerJointNames = {"r_gripper_finger_joint",
+                                                          "l_gripper_finger_joint"};
+// The MJCF's finger joints (class robot0:fetchGripper): armature 100 kg, damping 1000 N s/m,
+// soft limits with solreflimit (0.01, 1) and solimplimit (0.99, 0.999, 0.01), and MuJoCo 2.2.2's
+// dof_invweight0 of both (measured on the Gymnasium-Robotics Fetch scenes).
+constexpr double kFingerArmature_kg = 100.0;
+constexpr double kFingerDamping_N_s_m = 1000.0;
+constexpr SoftConstraintParameters kFingerLimitParameters{0.01, 1.0, 0.99, 0.999, 0.01, 0.5, 2.0};
+constexpr double kBenchmarkFingerDofInverseWeight = 0.00972634968;
 // The MJCF's finger mass properties.
 constexpr double kBenchmarkFingerMass_kg = 4.0;
 constexpr double kBenchmarkFingerInertia_kg_m2 = 0.1;
@@ -83,11 +93,15 @@ UrdfLoadOptions fetch_load_options(const FetchRobotOptions& options) {
   } else {
     load.locked_joints["torso_lift_joint"] = options.torso_position_m;
   }
-  if (options.block_gripper) {
-    // Blocked fingers are welded shut (the spec's alternative to resetting them after each
-    // step): no finger dofs, servos or limit rows to solve.
+  if (options.block_gripper && !options.exact_mujoco_joints) {
+    // The approximation welds blocked fingers shut (the spec's alternative to resetting them
+    // after each step): no finger dofs, servos or limit rows to solve.
     load.locked_joints["r_gripper_finger_joint"] = 0.0;
     load.locked_joints["l_gripper_finger_joint"] = 0.0;
+  } else if (options.block_gripper) {
+    // The exact model's blocked fingers are the MJCF's: unactuated slides with MuJoCo's soft
+    // limits, pushed open by their contacts within a step and reset to 0 after it.
+    for (const char* joint : kFingerJointNames) load.soft_limit_joints.insert(joint);
   }
   // The arm's limits are MuJoCo's soft ones (solreflimit, solimplimit at MuJoCo's defaults).
   for (const char* joint : kFetchArmJointNames) load.soft_limit_joints.insert(joint);
@@ -145,9 +159,17 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
   model_ =
       load_urdf(options_.urdf_path, world_, MeshLibrary::shared(), fetch_load_options(options_));
   for (int i = 0; i < 7; ++i) arm_joint_indices_[i] = model_->joint_index(kFetchArmJointNames[i]);
-  if (!options_.block_gripper)
-    finger_joint_indices_ = {model_->joint_index("r_gripper_finger_joint"),
-                             model_->joint_index("l_gripper_finger_joint")};
+  // The exact model's blocked fingers are the MJCF's slide joints, reset after each step. The
+  // actuated fingers (PickAndPlace) keep their approximation: 4 kg without the armature, the
+  // servo implicit. With the MJCF's armature of 100 and the explicit actuator they follow
+  // MuJoCo's to 0.01 mm in free space (pick_random_303), but on a grasped cube they stand 1 mm
+  // further out than MuJoCo's (q 0.0251 against 0.02405), at the edge of the box-box contacts'
+  // margin, which then come and go: the lifted cube slides out at 1.1 mm per step where
+  // MuJoCo's creeps 0.035 mm (docs/physics.md).
+  exact_fingers_ = options_.exact_mujoco_joints && options_.block_gripper;
+  if (!options_.block_gripper || exact_fingers_)
+    finger_joint_indices_ = {model_->joint_index(kFingerJointNames[0]),
+                             model_->joint_index(kFingerJointNames[1])};
   // The exact model's joints of the robot's body: the MJCF's torso (starting at
   // torso_position_m) and the base's slides, with their armature.
   struct BodyJoint {
@@ -184,6 +206,13 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
     drive.damping = model_->joints()[body_joint.joint].damping;
     arm.push_back(drive);
   }
+  if (exact_fingers_)
+    for (int joint : finger_joint_indices_) {
+      JointDrive drive;
+      drive.joint = joint;
+      drive.damping = kFingerDamping_N_s_m;
+      arm.push_back(drive);
+    }
   arm_damping_ = std::make_unique<JointDampingForces>(*model_, arm);
   if (options_.exact_mujoco_joints) {
     // MuJoCo's armature on the diagonal of M and its implicit damping (sim/mujoco_joint_inertia).
@@ -198,9 +227,10 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
       const JointInfo& info = model_->joints()[body_joint.joint];
       joints.push_back({info.velocity_index, body_joint.armature, info.damping});
     }
-    // The fingers keep their approximation (no armature; the servo row takes their damping): with
-    // MuJoCo's armature of 100 here their squeeze on a grasped cube fell from MuJoCo's 166 N to
-    // about 4 N per finger, a fault not found yet (docs/physics.md).
+    if (exact_fingers_)
+      for (int joint : finger_joint_indices_)
+        joints.push_back(
+            {model_->joints()[joint].velocity_index, kFingerArmature_kg, kFingerDamping_N_s_m});
     joint_inertia_ = std::make_unique<MujocoJointInertia>(model_->multibody(), std::move(joints),
                                                           world_.settings().timestep_s);
     world_.contact_solver().add_joint_inertia(joint_inertia_.get());
@@ -245,6 +275,12 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
   arm_limits_ = std::make_unique<SoftJointLimitConstraint>(
       *model_, limited, SoftConstraintParameters{}, std::move(limit_inverse_weights));
   world_.add_multibody_constraint(arm_limits_.get());
+  if (exact_fingers_) {
+    finger_limits_ = std::make_unique<SoftJointLimitConstraint>(
+        *model_, std::vector<int>(finger_joint_indices_.begin(), finger_joint_indices_.end()),
+        kFingerLimitParameters, std::vector<double>(2, kBenchmarkFingerDofInverseWeight));
+    world_.add_multibody_constraint(finger_limits_.get());
+  }
 }
 
 FetchRobot::~FetchRobot() {
@@ -253,6 +289,8 @@ FetchRobot::~FetchRobot() {
   world_.remove_multibody_constraint(weld_.get());
   if (finger_drive_) world_.remove_multibody_constraint(finger_drive_.get());
   world_.remove_multibody_constraint(arm_limits_.get());
+  if (finger_limits_) world_.remove_multibody_constraint(finger_limits_.get());
+  finger_limits_.reset();
   arm_limits_.reset();
   weld_.reset();
   finger_drive_.reset();
@@ -288,13 +326,13 @@ Eigen::Vector3d FetchRobot::v_WGrip() const {
 }
 
 Eigen::Vector2d FetchRobot::finger_positions() const {
-  if (options_.block_gripper) return Eigen::Vector2d::Zero();
+  if (finger_joint_indices_[0] < 0) return Eigen::Vector2d::Zero();
   return {model_->joint_position(finger_joint_indices_[0]),
           model_->joint_position(finger_joint_indices_[1])};
 }
 
 Eigen::Vector2d FetchRobot::finger_velocities() const {
-  if (options_.block_gripper) return Eigen::Vector2d::Zero();
+  if (finger_joint_indices_[0] < 0) return Eigen::Vector2d::Zero();
   return {model_->joint_velocity(finger_joint_indices_[0]),
           model_->joint_velocity(finger_joint_indices_[1])};
 }
@@ -332,6 +370,7 @@ void FetchRobot::restore(const JointState& state) {
   model_->clear_warm_start();
   clear_applied_impulses(*weld_);
   clear_applied_impulses(*arm_limits_);
+  if (finger_limits_) clear_applied_impulses(*finger_limits_);
   weld_->set_target(downward_target(X_WGripper().translation()));
   if (finger_drive_) {
     clear_applied_impulses(*finger_drive_);
@@ -374,6 +413,11 @@ void FetchRobot::set_action(const Eigen::Vector4d& action) {
 void FetchRobot::step(const Eigen::Vector4d& action) {
   set_action(action);
   world_.step(kSubstepsPerEnvStep);
+  // The benchmark's _step_callback: blocked fingers are put back at 0 (their velocities kept).
+  if (exact_fingers_) {
+    for (int joint : finger_joint_indices_) model_->set_joint_position(joint, 0.0);
+    model_->update_kinematics();
+  }
 }
 
 }  // namespace nsr::sim

@@ -33,8 +33,8 @@ struct FetchRobotOptions {
   // The torso lift is locked at this position (the benchmark's v1 semantics hold it at 0); with
   // exact_mujoco_joints it starts there and moves as the MJCF's joint does.
   double torso_position_m = 0.0;
-  // Blocked gripper (Reach, Push, Slide): a[3] is ignored and the fingers are held shut at 0
-  // (welded to the gripper; the benchmark resets them to 0 after every step).
+  // Blocked gripper (Reach, Push, Slide): a[3] is ignored; the fingers are put back at 0 after
+  // every step, as the benchmark's step callback does (the approximation welds them shut).
   bool block_gripper = false;
 
   // Also model contacts between the arm's own links (MuJoCo does). Arm links still collide with
@@ -43,13 +43,15 @@ struct FetchRobotOptions {
   // testing their ~15 close pairs costs 40 % of a step, so by default they are not tested.
   bool arm_self_collision = false;
 
-  // MuJoCo's arm dynamics and weld exactly (docs/physics.md): the arm's armature on the diagonal
-  // of the joint-space inertia and its joint damping implicit (sim/mujoco_joint_inertia), the
+  // MuJoCo's arm dynamics and weld exactly (docs/physics.md): the arm's and the blocked fingers'
+  // armature on the diagonal of the joint-space inertia and their joint damping implicit
+  // (sim/mujoco_joint_inertia), the blocked fingers' soft limits, the
   // MJCF's torso joint (below its limit at the start, rising) and base slides (damping 1e11, on
   // the floor), the weld's rows as MuJoCo 2.2.2's (SoftWeldOptions), the soft limits with
   // MuJoCo's dof_invweight0 and the mocap's orientation as mocap_set_action leaves it. false: the
   // faster approximation (the armature as link inertia, the rotation-vector weld to q_down, the
-  // torso locked and the base fixed). The fingers are the approximation's either way.
+  // torso locked and the base fixed, blocked fingers welded shut). The actuated fingers
+  // (PickAndPlace) are the approximation's either way.
   bool exact_mujoco_joints = true;
 
   // Path of the project's robots/fetch.urdf (from the build's data folder).
@@ -147,11 +149,16 @@ class FetchRobot {
   std::unique_ptr<JointDampingForces> arm_damping_;
   std::unique_ptr<MujocoJointInertia> joint_inertia_;     // exact_mujoco_joints only
   std::unique_ptr<SoftJointLimitConstraint> arm_limits_;  // MuJoCo's soft limits of the arm
+  // The exact fingers' soft limits.
+  std::unique_ptr<SoftJointLimitConstraint> finger_limits_;
+  // The blocked fingers are the MJCF's slide joints (the exact model), reset to 0 after every
+  // step.
+  bool exact_fingers_ = false;
   // joint_inertia_ steps the free motion (PhysicsWorld::add_free_motion).
   bool free_motion_ = false;
   std::unique_ptr<JointSpringDamperConstraint> finger_drive_;
   std::array<int, 7> arm_joint_indices_{};           // indices into model_->joints()
-  std::array<int, 2> finger_joint_indices_{-1, -1};  // (r, l); -1 when blocked
+  std::array<int, 2> finger_joint_indices_{-1, -1};  // (r, l); -1 when welded
   int gripper_frame_ = -1;                           // frame index of gripper_link
   int grip_frame_ = -1;                              // frame index of grip
 };

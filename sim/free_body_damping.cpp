@@ -2,14 +2,20 @@
 
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 
+#include "sim/mujoco_contact_solver.h"
+
 namespace nsr::sim {
 
 FreeBodyDamping::FreeBodyDamping(PhysicsWorld& world, btRigidBody& body, double damping)
     : world_(world), body_(body), damping_(damping) {
   world_.add_substep_listener(this);
+  world_.contact_solver().set_free_body_damping(&body_, damping_);
 }
 
-FreeBodyDamping::~FreeBodyDamping() { world_.remove_substep_listener(this); }
+FreeBodyDamping::~FreeBodyDamping() {
+  world_.contact_solver().forget_free_body_damping(&body_);
+  world_.remove_substep_listener(this);
+}
 
 void FreeBodyDamping::before_substep(double dt_s) {
   if (body_.getInvMass() <= 0 || damping_ <= 0) return;

@@ -5,7 +5,8 @@
 // The damping is small for translation (b/m = 0.005 /s for the 2 kg object) but not for rotation:
 // b/I is 12 /s for the cube and 17 /s for the puck, so a spinning or rocking object loses 2-3 %
 // of its angular velocity per substep. MuJoCo integrates it implicitly: per dof,
-// v <- v * M / (M + dt b).
+// v <- v * M / (M + dt b), and the substep's velocity change by the contacts and gravity through
+// M + dt b (MujocoContactSolver::set_free_body_damping).
 
 #include "sim/physics_world.h"
 

@@ -4,6 +4,7 @@
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -15,6 +16,7 @@
 #include <limits>
 
 #include "sim/bullet_conversions.h"
+#include "sim/mujoco_convex_collision.h"
 #include "sim/mujoco_joint_inertia.h"
 #include "sim/robot_row_constraint.h"
 
@@ -32,6 +34,22 @@ std::array<int, 4> manifold_order_key(const btPersistentManifold& manifold) {
   return {manifold.getBody0()->getWorldArrayIndex(), manifold.getBody1()->getWorldArrayIndex(),
           points ? manifold.getContactPoint(0).m_index0 : -1,
           points ? manifold.getContactPoint(0).m_index1 : -1};
+}
+
+// A cylinder along its local z (MuJoCo's cylinder geom).
+bool is_z_cylinder(const btCollisionShape& shape) {
+  return shape.getShapeType() == CYLINDER_SHAPE_PROXYTYPE &&
+         static_cast<const btCylinderShape&>(shape).getUpAxis() == 2;
+}
+
+// A box, or a compound of boxes only.
+bool is_boxes(const btCollisionShape& shape) {
+  if (shape.getShapeType() == BOX_SHAPE_PROXYTYPE) return true;
+  if (!shape.isCompound()) return false;
+  const auto& compound = static_cast<const btCompoundShape&>(shape);
+  for (int i = 0; i < compound.getNumChildShapes(); ++i)
+    if (compound.getChildShape(i)->getShapeType() != BOX_SHAPE_PROXYTYPE) return false;
+  return compound.getNumChildShapes() > 0;
 }
 
 }  // namespace
@@ -140,6 +158,15 @@ void MujocoContactSolver::clear_warm_start() {
   previous_impulses_.clear();
 }
 
+void MujocoContactSolver::set_free_body_damping(const btRigidBody* body, double damping) {
+  forget_free_body_damping(body);
+  damped_bodies_.emplace_back(body, damping);
+}
+
+void MujocoContactSolver::forget_free_body_damping(const btRigidBody* body) {
+  std::erase_if(damped_bodies_, [body](const auto& entry) { return entry.first == body; });
+}
+
 bool MujocoContactSolver::is_plane_mesh_pair(const btCollisionObject* a,
                                              const btCollisionObject* b) const {
   const ContactBody* body_a = contact_body(a);
@@ -149,6 +176,18 @@ bool MujocoContactSolver::is_plane_mesh_pair(const btCollisionObject* a,
   return hull != nullptr &&
          (hull->getCollisionShape()->getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE ||
           hull->getCollisionShape()->isCompound());
+}
+
+bool MujocoContactSolver::is_convex_pair(const btCollisionObject* a,
+                                         const btCollisionObject* b) const {
+  const ContactBody* body_a = contact_body(a);
+  const ContactBody* body_b = contact_body(b);
+  if (body_a == nullptr || body_b == nullptr || body_a->geom.plane || body_b->geom.plane)
+    return false;
+  const btCollisionShape& shape_a = *a->getCollisionShape();
+  const btCollisionShape& shape_b = *b->getCollisionShape();
+  return (is_z_cylinder(shape_a) && is_boxes(shape_b)) ||
+         (is_z_cylinder(shape_b) && is_boxes(shape_a));
 }
 
 MujocoContactSolver::ContactReport MujocoContactSolver::contact_report(int contact) const {
@@ -212,6 +251,11 @@ btScalar MujocoContactSolver::solveGroupCacheFriendlySetup(
       add_plane_mesh_contacts(object_a, object_b, body_a, body_b, a, b, infoGlobal);
       continue;
     }
+    // A cylinder against boxes: MuJoCo's convex collision instead of Bullet's points.
+    if (is_convex_pair(object_a, object_b)) {
+      add_convex_contacts(object_a, object_b, body_a, body_b, a, b, infoGlobal);
+      continue;
+    }
     for (int j = 0; j < manifold->getNumContacts(); ++j) {
       const btManifoldPoint& point = manifold->getContactPoint(j);
       const ContactGeom& geom_a = body_a.geom_of_part(point.m_index0);
@@ -248,6 +292,33 @@ btScalar MujocoContactSolver::solveGroupCacheFriendlyFinish(btCollisionObject** 
   // MuJoCo's implicit joint damping on the substep's velocity change.
   for (MujocoJointInertia* inertia : joint_inertias_)
     if (inertia->active()) inertia->end_solve(start_velocities_.at(&inertia->multibody()));
+  // And the free bodies': their velocity change (the impulses' and gravity's) through M + dt D,
+  // per dof (linear in world, angular about the body's principal axes).
+  const double dt = infoGlobal.m_timeStep;
+  for (const auto& [body, damping] : damped_bodies_) {
+    const int id = body->getCompanionId();
+    if (id < 0 || id >= m_tmpSolverBodyPool.size() ||
+        m_tmpSolverBodyPool[id].m_originalBody != body || body->getInvMass() <= 0)
+      continue;
+    btSolverBody& solver_body = m_tmpSolverBodyPool[id];
+    const btScalar mass = 1.0 / body->getInvMass();
+    const btScalar linear_scale = mass / (mass + dt * damping);
+    solver_body.internalGetDeltaLinearVelocity() *= linear_scale;
+    solver_body.m_externalForceImpulse *= linear_scale;
+    const btMatrix3x3& R_WB = body->getWorldTransform().getBasis();
+    btVector3 delta_B = R_WB.transpose() * solver_body.internalGetDeltaAngularVelocity();
+    btVector3 external_B = R_WB.transpose() * solver_body.m_externalTorqueImpulse;
+    const btVector3& inverse_inertia = body->getInvInertiaDiagLocal();
+    for (int i = 0; i < 3; ++i) {
+      if (inverse_inertia[i] <= 0) continue;
+      const btScalar inertia = 1.0 / inverse_inertia[i];
+      const btScalar scale = inertia / (inertia + dt * damping);
+      delta_B[i] *= scale;
+      external_B[i] *= scale;
+    }
+    solver_body.internalGetDeltaAngularVelocity() = R_WB * delta_B;
+    solver_body.m_externalTorqueImpulse = R_WB * external_B;
+  }
   return btMultiBodyConstraintSolver::solveGroupCacheFriendlyFinish(bodies, numBodies, infoGlobal);
 }
 
@@ -338,6 +409,70 @@ void MujocoContactSolver::add_plane_mesh_contacts(btCollisionObject* object_a,
                   plane_geom.inverse_weight + hull_geom.inverse_weight, p.distance_m - margin,
                   point, info);
     }
+  }
+}
+
+void MujocoContactSolver::add_convex_contacts(btCollisionObject* object_a,
+                                              btCollisionObject* object_b,
+                                              const ContactBody& body_a, const ContactBody& body_b,
+                                              const RowSide& a, const RowSide& b,
+                                              const btContactSolverInfo& info) {
+  // MuJoCo orders a pair by geom type: the cylinder is geom 1, each box geom 2.
+  const bool cylinder_is_a = is_z_cylinder(*object_a->getCollisionShape());
+  const btCollisionObject& cylinder = cylinder_is_a ? *object_a : *object_b;
+  const btCollisionObject& boxes = cylinder_is_a ? *object_b : *object_a;
+  const ContactBody& cylinder_body = cylinder_is_a ? body_a : body_b;
+  const ContactBody& boxes_body = cylinder_is_a ? body_b : body_a;
+  const ContactGeom& cylinder_geom = cylinder_body.geom;
+  // The geoms' sizes are MuJoCo's: Bullet's shapes are grown by their geom's margin.
+  const auto& cylinder_shape = static_cast<const btCylinderShape&>(*cylinder.getCollisionShape());
+  const btVector3 cylinder_extents = cylinder_shape.getHalfExtentsWithMargin();
+  MujocoConvexGeom geom1;
+  geom1.kind = MujocoConvexGeom::Kind::kCylinder;
+  const Eigen::Isometry3d X_WCyl = to_eigen(cylinder.getWorldTransform());
+  geom1.R_WG = X_WCyl.linear();
+  geom1.p_WG = X_WCyl.translation();
+  geom1.size = Eigen::Vector3d(cylinder_extents.x(), cylinder_extents.z(), 0.0) -
+               Eigen::Vector3d(1, 1, 0) * cylinder_geom.material.margin_m;
+  const btCollisionShape& shape = *boxes.getCollisionShape();
+  const Eigen::Isometry3d X_WO = to_eigen(boxes.getWorldTransform());
+  const int parts =
+      shape.isCompound() ? static_cast<const btCompoundShape&>(shape).getNumChildShapes() : 1;
+  for (int part = 0; part < parts; ++part) {
+    const auto& box = static_cast<const btBoxShape&>(
+        shape.isCompound() ? *static_cast<const btCompoundShape&>(shape).getChildShape(part)
+                           : shape);
+    const int part_index = shape.isCompound() ? part : -1;
+    const ContactGeom& box_geom = boxes_body.geom_of_part(part_index);
+    const Eigen::Isometry3d X_WB =
+        shape.isCompound()
+            ? X_WO * to_eigen(static_cast<const btCompoundShape&>(shape).getChildTransform(part))
+            : X_WO;
+    MujocoConvexGeom geom2;
+    geom2.kind = MujocoConvexGeom::Kind::kBox;
+    geom2.R_WG = X_WB.linear();
+    geom2.p_WG = X_WB.translation();
+    geom2.size = to_eigen(box.getHalfExtentsWithMargin()).array() - box_geom.material.margin_m;
+    const double margin = std::max(cylinder_geom.material.margin_m, box_geom.material.margin_m);
+    const std::optional<MujocoConvexContact> contact = mujoco_convex_contact(geom1, geom2, margin);
+    if (!contact) continue;
+    // The point; the normal from B into A (MuJoCo's points from the cylinder to the box).
+    btManifoldPoint point;
+    point.m_positionWorldOnA = to_bullet(contact->p_WC);
+    point.m_positionWorldOnB = to_bullet(contact->p_WC);
+    point.m_normalWorldOnB =
+        to_bullet(Eigen::Vector3d(cylinder_is_a ? -contact->normal_W : contact->normal_W));
+    point.m_distance1 = contact->distance_m;
+    point.m_index0 = cylinder_is_a ? -1 : part_index;
+    point.m_index1 = cylinder_is_a ? part_index : -1;
+    // The warm start's key: the point in A's frame.
+    point.m_localPointA = to_bullet(
+        Eigen::Vector3d(to_eigen(object_a->getWorldTransform()).inverse() * contact->p_WC));
+    const ContactGeom& geom_a = cylinder_is_a ? cylinder_geom : box_geom;
+    const ContactGeom& geom_b = cylinder_is_a ? box_geom : cylinder_geom;
+    add_contact(object_a, object_b, a, b, mix_contact_materials(geom_a.material, geom_b.material),
+                geom_a.inverse_weight + geom_b.inverse_weight, contact->distance_m - margin, point,
+                info);
   }
 }
 

@@ -114,6 +114,14 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   // Whether two colliders are a MuJoCo plane against a convex mesh or a compound of them, whose
   // contacts the solver makes itself (plane_mesh_points), not from Bullet's points.
   bool is_plane_mesh_pair(const btCollisionObject* a, const btCollisionObject* b) const;
+  // Whether two colliders are a cylinder against a box or a compound of boxes, which MuJoCo
+  // collides by its general convex collision (sim/mujoco_convex_collision: one MPR point per
+  // geom pair), so the solver makes their contacts itself, not from Bullet's points.
+  bool is_convex_pair(const btCollisionObject* a, const btCollisionObject* b) const;
+  // Either of the two: the pairs whose Bullet narrowphase the dispatcher skips.
+  bool makes_own_contacts(const btCollisionObject* a, const btCollisionObject* b) const {
+    return is_plane_mesh_pair(a, b) || is_convex_pair(a, b);
+  }
 
   // ------------------------------------------------------------------ per substep
   // Remembers every multibody's joint velocities at the start of a substep (before gravity and the
@@ -132,6 +140,13 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   MujocoJointInertia* joint_inertia(const btMultiBody* multibody) const;
   // The multibody's joint inertia while a solve is under way, or nullptr.
   const MujocoJointInertia* active_joint_inertia(const btMultiBody* multibody) const;
+
+  // ------------------------------------------------------------------ free bodies' damping
+  // Gives a free rigid body MuJoCo's implicit free-joint damping (N s/m and N m s/rad on its six
+  // dofs) on the solve's velocity change: MuJoCo's Euler step moves it by the constraint forces
+  // (and gravity) through M + dt D, not M (sim/free_body_damping damps the velocity itself).
+  void set_free_body_damping(const btRigidBody* body, double damping);
+  void forget_free_body_damping(const btRigidBody* body);
 
   // ------------------------------------------------------------------ the solve
   // Solves all rows of a substep together by MuJoCo's Newton method (sim/primal_newton_solver)
@@ -224,6 +239,11 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
   void add_plane_mesh_contacts(btCollisionObject* object_a, btCollisionObject* object_b,
                                const ContactBody& body_a, const ContactBody& body_b,
                                const RowSide& a, const RowSide& b, const btContactSolverInfo& info);
+  // Adds MuJoCo's convex contacts (mujoco_convex_contact) of a cylinder with each box of the
+  // other collider, one of A and B each.
+  void add_convex_contacts(btCollisionObject* object_a, btCollisionObject* object_b,
+                           const ContactBody& body_a, const ContactBody& body_b, const RowSide& a,
+                           const RowSide& b, const btContactSolverInfo& info);
   // Adds the rows of one MuJoCo contact between A and B (normal from B into A) with MuJoCo's
   // distance less margin r; warm-starts them from the previous substep's matching contact.
   void add_contact(const btCollisionObject* object_a, const btCollisionObject* object_b,
@@ -272,6 +292,8 @@ class alignas(16) MujocoContactSolver : public btMultiBodyConstraintSolver {
 
   std::unordered_map<const btCollisionObject*, ContactBody> contact_bodies_;
   std::vector<MujocoJointInertia*> joint_inertias_;
+  // set_free_body_damping's bodies and their damping.
+  std::vector<std::pair<const btRigidBody*, double>> damped_bodies_;
   std::vector<btScalar> scratch_delta_;               // a row side's M^-1 J^T before its correction
   std::vector<Eigen::Vector3d> scratch_vertices_;     // a hull's vertices (plane-mesh contacts)
   std::vector<PlaneMeshPoint> scratch_plane_points_;  // and its plane-mesh points

@@ -198,6 +198,15 @@ Eigen::Vector3d PhysicsWorld::body_angular_velocity(BodyHandle body) const {
   return to_eigen(parts_->bodies.at(body.index)->getAngularVelocity());
 }
 
+void PhysicsWorld::set_body_velocity(BodyHandle body, const Eigen::Vector3d& v_W,
+                                     const Eigen::Vector3d& w_W) {
+  btRigidBody& rigid = *parts_->bodies.at(body.index);
+  rigid.setLinearVelocity(to_bullet(v_W));
+  rigid.setAngularVelocity(to_bullet(w_W));
+  rigid.setInterpolationLinearVelocity(to_bullet(v_W));
+  rigid.setInterpolationAngularVelocity(to_bullet(w_W));
+}
+
 void PhysicsWorld::set_body_pose(BodyHandle body, const Eigen::Isometry3d& X_WB) {
   btRigidBody& rigid = *parts_->bodies.at(body.index);
   // setCenterOfMassTransform also refreshes the world inverse inertia, which would otherwise

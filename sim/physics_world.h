@@ -109,6 +109,8 @@ class PhysicsWorld {
   Eigen::Vector3d body_angular_velocity(BodyHandle body) const;
   // Places a free body and sets its velocities to zero.
   void set_body_pose(BodyHandle body, const Eigen::Isometry3d& X_WB);
+  // Sets a free body's linear and angular velocity (world frame, m/s and rad/s).
+  void set_body_velocity(BodyHandle body, const Eigen::Vector3d& v_W, const Eigen::Vector3d& w_W);
 
   // ------------------------------------------------------------------ collision filtering
   // Never generate contacts between these two collision objects (also drops a pair the

@@ -27,7 +27,7 @@ nsr_add_sim_test(vector_env_test vector_env_test.cpp)
 nsr_add_sim_test(fetch_env_test fetch_env_test.cpp)
 nsr_add_sim_test(mujoco_trace_test mujoco_trace_test.cpp)
 # MuJoCo's single-point puck-table contact and the objects' free-joint damping.
-nsr_add_sim_test(single_point_contact_test single_point_contact_test.cpp)
+nsr_add_sim_test(mujoco_convex_collision_test mujoco_convex_collision_test.cpp)
 nsr_add_sim_test(free_body_damping_test free_body_damping_test.cpp)
 # MuJoCo's contact parameters and soft pyramidal contacts.
 nsr_add_sim_test(contact_material_test contact_material_test.cpp)

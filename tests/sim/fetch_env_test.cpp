@@ -381,16 +381,16 @@ TEST(FetchEnvObservation, ObjectTaskFieldsAreTheNamedQuantities) {
       EXPECT_TRUE(bit_equal(go.achieved_goal, o.object_pos)) << t;
       EXPECT_TRUE(bit_equal(go.desired_goal, env->goal())) << t;
       if (t > 0 && env->config().block_gripper) {
-        // Blocked tasks: the fingers are 0 from the first step on.
+        // Blocked tasks: the fingers are 0 from the first step on; their velocities are not
+        // zeroed (the benchmark's step callback resets the positions only).
         EXPECT_NEAR(o.gripper_state.norm(), 0, 1e-9) << t;
-        EXPECT_NEAR(o.gripper_vel.norm(), 0, 1e-9) << t;
       }
     }
   }
 }
 
 // A reset restores the post-setup state: the robot's part of the observation is the one right
-// after construction, bit for bit; the object rests (zero velocity) at its settled height.
+// after construction, bit for bit; the object is at its settled height, moving as after the setup.
 TEST(FetchEnvObservation, ResetRestoresThePostSetupState) {
   for (const std::string& task : kTasks) {
     SCOPED_TRACE(task);
@@ -411,11 +411,12 @@ TEST(FetchEnvObservation, ResetRestoresThePostSetupState) {
     EXPECT_TRUE(bit_equal(o.gripper_state, s.gripper_state));
     EXPECT_TRUE(bit_equal(o.grip_velp, s.grip_velp));
     EXPECT_TRUE(bit_equal(o.gripper_vel, s.gripper_vel));
-    // The object: only x and y change; it is at rest (velp is relative to the gripper).
+    // The object: only x and y change; it moves as at the end of the setup (MuJoCo restores the
+    // post-setup qvel: the Slide puck still rocks).
     EXPECT_EQ(o.object_pos.z(), X_setup.translation().z());
     EXPECT_TRUE(bit_equal(o.object_rot, s.object_rot));
-    EXPECT_NEAR((o.object_velp + o.grip_velp).norm(), 0, 1e-15);
-    EXPECT_NEAR(o.object_velr.norm(), 0, 1e-15);
+    EXPECT_TRUE(bit_equal(o.object_velp, s.object_velp));
+    EXPECT_TRUE(bit_equal(o.object_velr, s.object_velr));
     // The post-setup robot is nearly at rest (MuJoCo restores its post-setup qvel too). In Push
     // and Slide the fingers still slide on the table at the end of the setup, as MuJoCo's do
     // (2.5 cm/s there; 4-5 cm/s here).
@@ -851,7 +852,7 @@ TEST(FetchEnvSetup, SettledCubeHeight) {
 }
 
 // The puck settles 6 mm sunk into the table as MuJoCo's (0.414019): MuJoCo's single-point
-// cylinder-box contact (sim/single_point_contact) carries it only that deep. It stays nearly
+// cylinder-box contact (sim/mujoco_convex_collision) carries it only that deep. It stays nearly
 // upright, and a zero-action episode keeps it at that height.
 TEST(FetchEnvSetup, SettledPuckHeight) {
   std::unique_ptr<FetchEnv> env = make_fetch_env("FetchSlide");
@@ -890,6 +891,24 @@ TEST(FetchEnvSetup, InitialGripperPositions) {
     const double tolerance = 0.001;
     EXPECT_LT(diff.norm(), tolerance) << task;
     EXPECT_NEAR((env->reset(std::uint64_t{0}).observation.head<3>() - p).norm(), 0, 1e-9) << task;
+  }
+}
+
+// The blocked fingers are the MJCF's slides: the setup pull's contacts open the left one a little
+// against its damping, and the first observation carries it, as MuJoCo's does (fetch-tasks.md
+// section 3: Push (r, l) = (-0.000002, 0.001252), Slide (-0.000002, 0.001472), measured with
+// MuJoCo 2.2.2). A step puts them back at 0.
+TEST(FetchEnvSetup, BlockedFingersEndTheSetupAsMujocos) {
+  const std::vector<std::pair<std::string, Eigen::Vector2d>> cases = {
+      {"FetchPush", {-0.000002, 0.001252}}, {"FetchSlide", {-0.000002, 0.001472}}};
+  for (const auto& [task, mujoco] : cases) {
+    std::unique_ptr<FetchEnv> env = make_fetch_env(task);
+    const rl::GoalObservation& go = env->reset(std::uint64_t{0});
+    const Eigen::Vector2d gripper_state = go.observation.segment<2>(9);
+    EXPECT_NEAR((gripper_state - mujoco).norm(), 0, 2e-6)
+        << task << " " << gripper_state.transpose();
+    env->step(Eigen::Vector4d::Zero());
+    EXPECT_EQ(env->observation().observation.segment<2>(9).norm(), 0.0) << task;
   }
 }
 
