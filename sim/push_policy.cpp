@@ -314,7 +314,10 @@ PushPolicy::Params slide_push_params() {
   // mu g with friction 0.1 is 0.981; 1.0 did best with the exact arm and MuJoCo's soft contacts
   // (seeds 0-399: 62.0 % against 60.5 % with 0.981; 0.99 and 1.01: 59 and 58 % over 0-199).
   p.coast_deceleration_m_s2 = 1.0;
-  p.creep_distance_m = 0.04;    // a slid puck creeps on by a few cm/s to the episode's end
+  // A slid puck creeps on by a few cm/s to the episode's end. With the puck's MPR contacts in the
+  // solve and its post-setup rocking kept by resets, 0.06 did best (seeds 0-199: 55.5 % against
+  // 46.5 % with 0.04; 200-399: 54.5 % against 53.5 %; 0.05 / 0.07: 50.5 / 55.5 % over 0-199).
+  p.creep_distance_m = 0.06;
   p.kick_factor = 1.2;          // the accelerating fingers kick the puck ahead
   p.align_tolerance_m = 0.003;  // a round puck pushed off-centre veers away
   p.lateral_limit_m = 0.012;

@@ -217,27 +217,27 @@ const std::vector<TraceCase> kTraces = {
      "instead of the Newton solve)"},
     {"push_demo",
      "FetchPush",
-     {0.0005, 0.0005, 0.003},
-     "0.24 mm mean, 0.28 mm at worst, block 1.5 mm: the setup leaves the grip 0.4 mm from "
-     "MuJoCo's"},
+     {0.0003, 0.0003, 0.001},
+     "0.12 mm mean, 0.14 mm at worst, block 0.43 mm (0.24 / 0.28 / 1.5 mm while the blocked "
+     "fingers were welded)"},
     {"slide_demo_b",
      "FetchSlide",
-     {0.001, 0.001, 0.05},
-     "0.37 mm mean, 0.50 mm at worst; the puck ends 33 mm off: the fingers' kick at the launch "
-     "decides it, so that rounding alone moves it (23 mm before the warm start's impulses were "
-     "applied without contracted multiply-adds; with sequential impulses the rows' order moved "
-     "it by tens of mm; MuJoCo's own model variants put it 5-69 mm from MuJoCo's, "
-     "docs/physics.md)"},
+     {0.0005, 0.0005, 0.05},
+     "0.22 mm mean, 0.29 mm at worst; the puck ends 29 mm off: the creep on its rim before and "
+     "after the launch is chaotic (the same model ends it 136 mm off from a puck at rest, 60 mm "
+     "from MuJoCo's post-setup velocity; MuJoCo's own model variants put it 5-69 mm from "
+     "MuJoCo's, docs/physics.md)"},
     {"reach_random_301",
      "FetchReach",
-     {0.002, 0.005, 0.015},
+     {0.0003, 0.0003, 0.015},
      "uniform random actions, fingers on and off the table, shoulder_lift past its limit as far "
-     "as MuJoCo's soft limit lets it: 0.62 mm mean, 3.1 mm at worst (10.4 and 18.3 mm with rigid "
-     "contacts and hard limits)"},
+     "as MuJoCo's soft limit lets it: 0.10 mm mean and at worst (0.62 / 3.1 mm while the blocked "
+     "fingers were welded, 10.4 / 18.3 mm with rigid contacts and hard limits)"},
     {"push_random_302",
      "FetchPush",
-     {0.005, 0.01, 0.035},
-     "3.5 mm mean, 5.9 mm at worst; the block, struck by the fingers, ends 27 mm off"},
+     {0.0003, 0.0003, 0.001},
+     "0.12 mm mean and at worst, the block 0.40 mm off (3.5 / 5.9 / 27 mm while the blocked "
+     "fingers were welded)"},
     {"pick_random_303",
      "FetchPickAndPlace",
      {0.005, 0.01, 0.015},
@@ -269,6 +269,21 @@ TEST_P(MujocoTrace, ReplayFromTheEnvsOwnStartFollowsMujoco) {
   EXPECT_LE(r.mean_grip, c.bounds.mean_grip);
   EXPECT_LE(r.max_grip, c.bounds.max_grip) << "at row " << r.max_grip_row;
   EXPECT_LE(r.final_object, c.bounds.final_object);
+}
+
+// The Slide launch and slide: the puck creeps on its rim until the fingers strike it at step 20
+// (MuJoCo's MPR contacts, their round-wall normals sending it sideways as MuJoCo's), then slides
+// 27 cm by step 34. Its creep before the strike is chaotic (it starts from this model's own
+// post-setup rocking), which leaves it 0.3 mm off MuJoCo's when struck; launched within 0.4 % of
+// MuJoCo's speed, it is 6.6 mm off after the slide (8 mm allowed), and departs further in the
+// creep after it.
+TEST(MujocoTraceSlide, PuckFollowsMujocoThroughTheLaunchAndTheSlide) {
+  const TraceCase& c = kTraces[2];
+  ASSERT_EQ(c.name, "slide_demo_b");
+  const Replay r = replay(c.id, c.name, c.bounds);
+  ASSERT_GT(r.object_error.size(), 35u);
+  for (std::size_t k = 0; k < 20; ++k) EXPECT_LT(r.object_error[k], 0.001) << "row " << k;
+  for (std::size_t k = 20; k <= 34; ++k) EXPECT_LT(r.object_error[k], 0.008) << "row " << k;
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedTraces, MujocoTrace, ::testing::ValuesIn(kTraces),
