@@ -112,6 +112,7 @@ FetchEnv::FetchEnv(const FetchTaskConfig& config, const std::string& urdf_path) 
 }
 
 FetchEnv::~FetchEnv() {
+  if (stale_) world_->remove_substep_listener(stale_.get());
   object_damping_.reset();
   robot_.reset();
   world_.reset();
@@ -159,6 +160,11 @@ void FetchEnv::build_scene(const std::string& urdf_path) {
   options.block_gripper = config_.block_gripper;
   options.exact_mujoco_joints = config_.exact_mujoco_joints;
   robot_ = std::make_unique<FetchRobot>(*world_, options);
+  if (!config_.block_gripper) {
+    stale_ = std::make_unique<StaleKinematics>();
+    stale_->env = this;
+    world_->add_substep_listener(stale_.get());
+  }
 }
 
 void FetchEnv::run_setup(const std::optional<Eigen::Vector2d>& p_WTarget_xy) {
@@ -236,6 +242,7 @@ const rl::GoalObservation& FetchEnv::reset(std::optional<std::uint64_t> seed,
   goal_ = overrides.goal ? *overrides.goal : goal;
 
   elapsed_steps_ = 0;
+  if (stale_) stale_->valid = false;  // the benchmark's reset ends with mj_forward
   fill_observation();
   result_.reward = compute_reward(Eigen::Vector3d(result_.observation.achieved_goal), goal_);
   result_.is_success = is_success(Eigen::Vector3d(result_.observation.achieved_goal), goal_);
@@ -252,7 +259,11 @@ const rl::StepResult& FetchEnv::step(const Eigen::Ref<const Eigen::VectorXd>& ac
   if (action.size() != spec_.action_size)
     throw std::invalid_argument(spec_.id + ": action has " + std::to_string(action.size()) +
                                 " components, expected " + std::to_string(spec_.action_size));
-  robot_->step(Eigen::Vector4d(action(0), action(1), action(2), action(3)));
+  // PickAndPlace re-anchors the mocap at the gripper's stale pose (StaleKinematics).
+  const bool stale = stale_ && stale_->valid;
+  robot_->step(Eigen::Vector4d(action(0), action(1), action(2), action(3)),
+               stale ? &stale_->X_WGripper : nullptr);
+  if (stale_) stale_->valid = true;
   ++elapsed_steps_;
   fill_observation();
   const Eigen::Vector3d achieved = result_.observation.achieved_goal;
@@ -263,9 +274,18 @@ const rl::StepResult& FetchEnv::step(const Eigen::Ref<const Eigen::VectorXd>& ac
   return result_;
 }
 
+void FetchEnv::StaleKinematics::before_substep(double) {
+  X_WGripper = env->robot_->X_WGripper();
+  p_WGrip = env->robot_->p_WGrip();
+  if (env->config_.has_object) X_WObject = env->world_->body_pose(env->object_);
+}
+
 void FetchEnv::fill_observation() {
   Eigen::VectorXd& obs = result_.observation.observation;
-  const Eigen::Vector3d grip_pos = robot_->p_WGrip();
+  // Positions as the benchmark reads them: PickAndPlace's from the start of the last substep
+  // (StaleKinematics); velocities and finger positions are the current ones (qvel, qpos).
+  const bool stale = stale_ && stale_->valid;
+  const Eigen::Vector3d grip_pos = stale ? stale_->p_WGrip : robot_->p_WGrip();
   const Eigen::Vector3d grip_velp = robot_->v_WGrip() * kEnvDt_s;
   const Eigen::Vector2d gripper_state = robot_->finger_positions();
   const Eigen::Vector2d gripper_vel = robot_->finger_velocities() * kEnvDt_s;
@@ -274,7 +294,7 @@ void FetchEnv::fill_observation() {
     obs << grip_pos, gripper_state, grip_velp, gripper_vel;
     result_.observation.achieved_goal = grip_pos;
   } else {
-    const Eigen::Isometry3d X_WO = world_->body_pose(object_);
+    const Eigen::Isometry3d X_WO = stale ? stale_->X_WObject : world_->body_pose(object_);
     const Eigen::Vector3d object_pos = X_WO.translation();
     const Eigen::Vector3d object_rot = mat2euler(X_WO.linear());
     const Eigen::Vector3d object_velp =

@@ -105,6 +105,18 @@ class FetchEnv : public rl::GoalEnv {
   Eigen::Vector3d initial_object_angular_velocity_ = Eigen::Vector3d::Zero();
   // The object's free-joint damping (MuJoCo's damping 0.01).
   std::unique_ptr<FreeBodyDamping> object_damping_;
+  // PickAndPlace's stale kinematics: the benchmark calls no mj_forward after a step of a task
+  // with free fingers, so its observation and the next step's mocap re-anchoring read the
+  // kinematics of the start of the step's last substep. Recorded before every substep.
+  struct StaleKinematics : PhysicsWorld::SubstepListener {
+    FetchEnv* env = nullptr;
+    bool valid = false;  // recorded since the last reset (which refreshes the kinematics)
+    Eigen::Isometry3d X_WGripper = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d p_WGrip = Eigen::Vector3d::Zero();
+    Eigen::Isometry3d X_WObject = Eigen::Isometry3d::Identity();
+    void before_substep(double dt_s) override;
+  };
+  std::unique_ptr<StaleKinematics> stale_;  // PickAndPlace only
   std::mt19937_64 rng_;
   // The robot's joint state before setup (as loaded, at rest), where the gripper_xy override's
   // pull starts.

@@ -395,13 +395,14 @@ void FetchRobot::setup(double gripper_extra_height_m,
   world_.step(10 * kSubstepsPerEnvStep);
 }
 
-void FetchRobot::set_action(const Eigen::Vector4d& action) {
+void FetchRobot::set_action(const Eigen::Vector4d& action,
+                            const Eigen::Isometry3d* X_WGripper_anchor) {
   const Eigen::Vector4d a = action.cwiseMax(-1.0).cwiseMin(1.0);
-  // Re-anchor the weld at the gripper's current pose, then offset it (never accumulate).
+  // Re-anchor the weld at the gripper's pose, then offset it (never accumulate).
+  const Eigen::Isometry3d X_WG = X_WGripper_anchor ? *X_WGripper_anchor : X_WGripper();
   const Eigen::Vector3d offset_W = kActionScale_m * a.head<3>();
-  weld_->set_target(options_.exact_mujoco_joints
-                        ? mocap_target(X_WGripper(), offset_W)
-                        : downward_target(X_WGripper().translation() + offset_W));
+  weld_->set_target(options_.exact_mujoco_joints ? mocap_target(X_WG, offset_W)
+                                                 : downward_target(X_WG.translation() + offset_W));
   // As MuJoCo: the control is clipped to [0, 0.2]; the joint limit [0, 0.05] stops the finger.
   if (options_.block_gripper) return;
   for (int f = 0; f < 2; ++f) {
@@ -410,8 +411,8 @@ void FetchRobot::set_action(const Eigen::Vector4d& action) {
   }
 }
 
-void FetchRobot::step(const Eigen::Vector4d& action) {
-  set_action(action);
+void FetchRobot::step(const Eigen::Vector4d& action, const Eigen::Isometry3d* X_WGripper_anchor) {
+  set_action(action, X_WGripper_anchor);
   world_.step(kSubstepsPerEnvStep);
   // The benchmark's _step_callback: blocked fingers are put back at 0 (their velocities kept).
   if (exact_fingers_) {

@@ -125,9 +125,13 @@ class FetchRobot {
   // Sets the controls for one env step from a 4-D action (clipped to [-1, 1]): the weld target
   // is re-anchored at the gripper's current pose plus 0.05 m * a[0:3], with the fixed downward
   // orientation; each finger's servo target is clip(q + a[3], 0, 0.2) (unless blocked).
-  void set_action(const Eigen::Vector4d& action);
+  //
+  // `X_WGripper_anchor`: the gripper pose the mocap re-anchors at, if not the current one
+  // (PickAndPlace's stale kinematics, FetchEnv).
+  void set_action(const Eigen::Vector4d& action,
+                  const Eigen::Isometry3d* X_WGripper_anchor = nullptr);
   // set_action + 20 world substeps.
-  void step(const Eigen::Vector4d& action);
+  void step(const Eigen::Vector4d& action, const Eigen::Isometry3d* X_WGripper_anchor = nullptr);
 
   // The multibody model (links, joints, frames) behind the robot.
   const RobotModel& model() const { return *model_; }

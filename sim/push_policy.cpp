@@ -318,8 +318,10 @@ PushPolicy::Params slide_push_params() {
   // solve and its post-setup rocking kept by resets, 0.06 did best (seeds 0-199: 55.5 % against
   // 46.5 % with 0.04; 200-399: 54.5 % against 53.5 %; 0.05 / 0.07: 50.5 / 55.5 % over 0-199).
   p.creep_distance_m = 0.06;
-  p.kick_factor = 1.2;          // the accelerating fingers kick the puck ahead
-  p.align_tolerance_m = 0.003;  // a round puck pushed off-centre veers away
+  p.kick_factor = 1.2;  // the accelerating fingers kick the puck ahead
+  // A round puck pushed off-centre veers away: 1 mm (seeds 0-199 / 200-399: 61 / 63 % against
+  // 55.5 / 54.5 % with 3 mm and 59.5 / 57.5 % with 2 mm).
+  p.align_tolerance_m = 0.001;
   p.lateral_limit_m = 0.012;
   return p;
 }

@@ -355,6 +355,21 @@ TEST(FetchEnvObservation, ObjectTaskFieldsAreTheNamedQuantities) {
     env->reset(std::uint64_t{11});
     const std::optional<BodyHandle> object = find_object_handle(*env);
     EXPECT_TRUE(object.has_value()) << "no world body matches X_WObject()";
+    // PickAndPlace's positions are the benchmark's stale ones: the kinematics at the start of the
+    // step's last substep (after a reset, the current ones).
+    struct LastSubstepStart : PhysicsWorld::SubstepListener {
+      FetchEnv* env = nullptr;
+      Eigen::Vector3d p_WGrip, p_WO;
+      Eigen::Matrix3d R_WO;
+      void before_substep(double) override {
+        p_WGrip = env->robot().p_WGrip();
+        p_WO = env->X_WObject().translation();
+        R_WO = env->X_WObject().linear();
+      }
+    } last_substep_start;
+    last_substep_start.env = env.get();
+    env->world().add_substep_listener(&last_substep_start);
+    const bool stale = !env->config().block_gripper;
     std::mt19937_64 rng(12);
     for (int t = 0; t <= 30; ++t) {
       if (t > 0) env->step(random_action(rng));
@@ -362,9 +377,15 @@ TEST(FetchEnvObservation, ObjectTaskFieldsAreTheNamedQuantities) {
       ASSERT_EQ(go.observation.size(), 25);
       const ObjectObs o(go.observation);
       const FetchRobot& robot = env->robot();
-      const Eigen::Isometry3d X_WO = env->X_WObject();
+      Eigen::Isometry3d X_WO = env->X_WObject();
+      const Eigen::Vector3d p_WGrip = stale && t > 0 ? last_substep_start.p_WGrip : robot.p_WGrip();
+      if (stale && t > 0) {
+        X_WO.translation() = last_substep_start.p_WO;
+        X_WO.linear() = last_substep_start.R_WO;
+        EXPECT_LT((p_WGrip - robot.p_WGrip()).norm(), 0.005) << t;  // one substep behind
+      }
       const double eps = 1e-12;
-      EXPECT_NEAR((o.grip_pos - robot.p_WGrip()).norm(), 0, eps) << t;
+      EXPECT_NEAR((o.grip_pos - p_WGrip).norm(), 0, eps) << t;
       EXPECT_NEAR((o.object_pos - X_WO.translation()).norm(), 0, eps) << t;
       EXPECT_NEAR((o.object_rel_pos - (o.object_pos - o.grip_pos)).norm(), 0, eps) << t;
       EXPECT_NEAR((o.gripper_state - robot.finger_positions()).norm(), 0, eps) << t;
@@ -386,6 +407,7 @@ TEST(FetchEnvObservation, ObjectTaskFieldsAreTheNamedQuantities) {
         EXPECT_NEAR(o.gripper_state.norm(), 0, 1e-9) << t;
       }
     }
+    env->world().remove_substep_listener(&last_substep_start);
   }
 }
 

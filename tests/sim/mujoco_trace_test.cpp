@@ -240,9 +240,10 @@ const std::vector<TraceCase> kTraces = {
      "fingers were welded)"},
     {"pick_random_303",
      "FetchPickAndPlace",
-     {0.005, 0.01, 0.015},
-     "3.2 mm mean, 6.5 mm at worst, at the edge of the workspace: shoulder_lift past its limit as "
-     "far as MuJoCo's soft limit lets it (12.3 and 22.7 mm with a hard limit)"},
+     {0.003, 0.005, 0.015},
+     "1.95 mm mean, 3.9 mm at worst (3.2 / 6.5 mm before the mocap re-anchored at the stale "
+     "gripper pose as the benchmark's), at the edge of the workspace: shoulder_lift past its "
+     "limit as far as MuJoCo's soft limit lets it (12.3 and 22.7 mm with a hard limit)"},
 };
 
 // How GoogleTest names a case in its output.
