@@ -309,6 +309,10 @@ PushPolicy::Params slide_push_params() {
   // much lower they press on it, and its friction with the fingers (1) stalls the push.
   p.push_height_m = 0.01;
   p.safe_height_m = 0.05;  // the puck is 4 cm tall
+  // The Push defaults' travel integral (8, 0.04 m) reach the far cubes sooner; the Slide pusher
+  // was tuned with 4 and 0.02 m.
+  p.travel_integral_gain = 4.0;
+  p.integral_zone_m = 0.02;
   p.done_radius_m = 0.03;
   p.resume_radius_m = 0.045;
   // mu g with friction 0.1 is 0.981; 1.0 did best with the exact arm and MuJoCo's soft contacts

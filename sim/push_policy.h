@@ -55,9 +55,9 @@ class PushPolicy : public ScriptedPolicy {
     double done_radius_m = 0.02;          // object this close to the goal: hold
     double resume_radius_m = 0.035;       // ... and resume only when it drifts this far away
     double travel_gain = 20.0;            // P gain towards staging points
-    double travel_integral_gain = 4.0;    // I gain: near full stretch the arm needs a full
+    double travel_integral_gain = 8.0;    // I gain: near full stretch the arm needs a full
                                           // action to reach a point a few cm away
-    double integral_zone_m = 0.02;        // ... integrated only this close to the target
+    double integral_zone_m = 0.04;        // ... integrated only this close to the target
     double descent_speed_max = 0.5;       // action bound when lowering onto the staging point
     double push_gain = 8.0;               // P gain on the remaining push distance
     double push_speed_max = 1.0;          // action bound along the push line

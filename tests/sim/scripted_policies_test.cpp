@@ -129,13 +129,16 @@ TEST(ScriptedPoliciesTest, PickAndPlaceScriptSolvesFetchPickAndPlace) {
 TEST(ScriptedPoliciesTest, PushPolicySolvesFetchPush) {
   PushPolicy policy;
   const Evaluation e = evaluate("FetchPush", &policy, 200);
-  EXPECT_GE(e.rate(), 0.80) << e.report();
+  // Every one of seeds 0-199 (issue 11's acceptance), the far corners included.
+  EXPECT_GE(e.rate(), 1.0) << e.report();
 }
 
 TEST(ScriptedPoliciesTest, SlidePolicyBeatsRandomOnFetchSlide) {
   auto policy = make_scripted_policy(FetchTaskKind::kSlide);
-  const Evaluation e = evaluate("FetchSlide", policy.get(), 100);
-  EXPECT_GE(e.rate(), 0.25) << e.report();
+  const Evaluation e = evaluate("FetchSlide", policy.get(), 200);
+  // 61 % over seeds 0-199 (issue 11 asks 60 %); the chaotic creep after the slide spreads the
+  // ends, so a change of rounding moves it by a few points.
+  EXPECT_GE(e.rate(), 0.55) << e.report();
 }
 
 // ---------------------------------------------------------------------------------------------
