@@ -161,11 +161,9 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
   for (int i = 0; i < 7; ++i) arm_joint_indices_[i] = model_->joint_index(kFetchArmJointNames[i]);
   // The exact model's blocked fingers are the MJCF's slide joints, reset after each step. The
   // actuated fingers (PickAndPlace) keep their approximation: 4 kg without the armature, the
-  // servo implicit. With the MJCF's armature of 100 and the explicit actuator they follow
-  // MuJoCo's to 0.01 mm in free space (pick_random_303), but on a grasped cube they stand 1 mm
-  // further out than MuJoCo's (q 0.0251 against 0.02405), at the edge of the box-box contacts'
-  // margin, which then come and go: the lifted cube slides out at 1.1 mm per step where
-  // MuJoCo's creeps 0.035 mm (docs/physics.md).
+  // servo implicit. With the MJCF's armature of 100 and the explicit actuator they close and hold
+  // as MuJoCo's to 0.01 mm, but a lifted cube slips out of them several times faster than out
+  // of MuJoCo's and drops within 100 steps (docs/physics.md).
   exact_fingers_ = options_.exact_mujoco_joints && options_.block_gripper;
   if (!options_.block_gripper || exact_fingers_)
     finger_joint_indices_ = {model_->joint_index(kFingerJointNames[0]),
