@@ -261,6 +261,7 @@ const rl::StepResult& FetchEnv::step(const Eigen::Ref<const Eigen::VectorXd>& ac
                                 " components, expected " + std::to_string(spec_.action_size));
   // PickAndPlace re-anchors the mocap at the gripper's stale pose (StaleKinematics).
   const bool stale = stale_ && stale_->valid;
+  if (stale_) stale_->substeps_left = FetchRobot::kSubstepsPerEnvStep;
   robot_->step(Eigen::Vector4d(action(0), action(1), action(2), action(3)),
                stale ? &stale_->X_WGripper : nullptr);
   if (stale_) stale_->valid = true;
@@ -275,6 +276,7 @@ const rl::StepResult& FetchEnv::step(const Eigen::Ref<const Eigen::VectorXd>& ac
 }
 
 void FetchEnv::StaleKinematics::before_substep(double) {
+  if (substeps_left <= 0 || --substeps_left > 0) return;  // the step's last substep only
   X_WGripper = env->robot_->X_WGripper();
   p_WGrip = env->robot_->p_WGrip();
   if (env->config_.has_object) X_WObject = env->world_->body_pose(env->object_);

@@ -107,10 +107,11 @@ class FetchEnv : public rl::GoalEnv {
   std::unique_ptr<FreeBodyDamping> object_damping_;
   // PickAndPlace's stale kinematics: the benchmark calls no mj_forward after a step of a task
   // with free fingers, so its observation and the next step's mocap re-anchoring read the
-  // kinematics of the start of the step's last substep. Recorded before every substep.
+  // kinematics of the start of the step's last substep. Recorded before that substep.
   struct StaleKinematics : PhysicsWorld::SubstepListener {
     FetchEnv* env = nullptr;
-    bool valid = false;  // recorded since the last reset (which refreshes the kinematics)
+    bool valid = false;     // recorded since the last reset (which refreshes the kinematics)
+    int substeps_left = 0;  // of the env step under way (FetchEnv::step sets it)
     Eigen::Isometry3d X_WGripper = Eigen::Isometry3d::Identity();
     Eigen::Vector3d p_WGrip = Eigen::Vector3d::Zero();
     Eigen::Isometry3d X_WObject = Eigen::Isometry3d::Identity();
