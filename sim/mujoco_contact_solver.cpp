@@ -52,38 +52,6 @@ bool is_boxes(const btCollisionShape& shape) {
   return compound.getNumChildShapes() > 0;
 }
 
-// A collider's part (Bullet's child index of a compound, -1 for a lone shape) as a MuJoCo box:
-// its world pose and half extents less the geom's margin; false if it is not a box.
-bool part_as_box(const btCollisionObject& object, int part, const ContactGeom& geom,
-                 Eigen::Isometry3d& X_WB, Eigen::Vector3d& size) {
-  const btCollisionShape* shape = object.getCollisionShape();
-  X_WB = to_eigen(object.getWorldTransform());
-  if (shape->isCompound()) {
-    const auto& compound = static_cast<const btCompoundShape&>(*shape);
-    if (part < 0 || part >= compound.getNumChildShapes()) return false;
-    X_WB = X_WB * to_eigen(compound.getChildTransform(part));
-    shape = compound.getChildShape(part);
-  }
-  if (shape->getShapeType() != BOX_SHAPE_PROXYTYPE) return false;
-  size = to_eigen(static_cast<const btBoxShape&>(*shape).getHalfExtentsWithMargin()).array() -
-         geom.material.margin_m;
-  return true;
-}
-
-// Whether mjc_BoxBox takes its face path for two colliders' box parts (true where they are not
-// both boxes).
-bool box_box_face_path(const btCollisionObject& a, int part_a, const ContactGeom& geom_a,
-                       const btCollisionObject& b, int part_b, const ContactGeom& geom_b) {
-  Eigen::Isometry3d X_WA, X_WB;
-  Eigen::Vector3d size_a, size_b;
-  if (!part_as_box(a, part_a, geom_a, X_WA, size_a) ||
-      !part_as_box(b, part_b, geom_b, X_WB, size_b))
-    return true;
-  const double margin = std::max(geom_a.material.margin_m, geom_b.material.margin_m);
-  return mujoco_box_box_face_path(X_WA.linear(), X_WA.translation(), size_a, X_WB.linear(),
-                                  X_WB.translation(), size_b, margin);
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -91,64 +59,16 @@ bool box_box_face_path(const btCollisionObject& a, int part_a, const ContactGeom
 // ---------------------------------------------------------------------------------------------
 
 MujocoContactDistance mujoco_contact_distance(double bullet_distance, const ContactGeom& a,
-                                              const ContactGeom& b, bool box_face_path) {
+                                              const ContactGeom& b) {
   // Bullet measured between shapes grown by their margins; MuJoCo's geometric distance is
   // that plus both growths, and MuJoCo has a contact below the larger margin.
   const double geometric = bullet_distance + a.material.margin_m + b.material.margin_m;
   const double margin = std::max(a.material.margin_m, b.material.margin_m);
   MujocoContactDistance result;
   result.active = geometric < margin;
-  // mjc_BoxBox's face path reports half the depth, its edge-edge path the whole.
-  const double reported = a.box && b.box && box_face_path ? 0.5 * geometric : geometric;
+  const double reported = a.box && b.box ? 0.5 * geometric : geometric;  // mjc_BoxBox's half depth
   result.r = reported - margin;
   return result;
-}
-
-bool mujoco_box_box_face_path(const Eigen::Matrix3d& R_W1, const Eigen::Vector3d& p_W1,
-                              const Eigen::Vector3d& size1, const Eigen::Matrix3d& R_W2,
-                              const Eigen::Vector3d& p_W2, const Eigen::Vector3d& size2,
-                              double margin_m) {
-  // mjc_BoxBox's axis selection, as it computes it: each box's centre in the other's frame, the
-  // rotation between them and each box's extent along the other's axes.
-  const Eigen::Vector3d p21 = R_W1.transpose() * (p_W2 - p_W1);
-  const Eigen::Vector3d p12 = R_W2.transpose() * (p_W1 - p_W2);
-  const Eigen::Matrix3d rot = R_W1.transpose() * R_W2;
-  const Eigen::Matrix3d rot_abs = rot.cwiseAbs();
-  const Eigen::Vector3d extent2 = rot_abs * size2;              // plen2
-  const Eigen::Vector3d extent1 = rot_abs.transpose() * size1;  // plen1
-  double penetration = margin_m + 3.0 * (size1.sum() + size2.sum());
-  bool face = true;
-  // The face normals of both boxes.
-  for (int i = 0; i < 3; ++i) {
-    const double c1 = -std::abs(p21[i]) + size1[i] + extent2[i];
-    const double c2 = -std::abs(p12[i]) + size2[i] + extent1[i];
-    if (c1 < -margin_m || c2 < -margin_m) return true;  // apart (no contact either way)
-    if (c1 < penetration) penetration = c1;
-    if (c2 < penetration) penetration = c2;
-  }
-  // The edge cross products: box 1's axis i with box 2's axis j (in box 1's frame).
-  constexpr double kMinVal = 1e-15;  // mjMINVAL
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      Eigen::Vector3d axis = Eigen::Vector3d::Unit(i).cross(rot.col(j));
-      const double length = axis.norm();
-      if (length < kMinVal) continue;
-      axis /= length;
-      const double c2 = p21.dot(axis);
-      double c3 = 0.0;
-      for (int k = 0; k < 3; ++k)
-        if (k != i) c3 += size1[k] * std::abs(axis[k]);
-      for (int k = 0; k < 3; ++k)
-        if (k != j) c3 += size2[k] * rot_abs(i, 3 - k - j) / length;
-      c3 -= std::abs(c2);
-      if (c3 < -margin_m) return true;  // apart
-      if (c3 < penetration * (1 - 1e-12)) {
-        penetration = c3;
-        face = false;
-      }
-    }
-  }
-  return face;
 }
 
 void plane_mesh_points(const std::vector<Eigen::Vector3d>& p_HV, const Eigen::Isometry3d& X_WH,
@@ -340,11 +260,8 @@ btScalar MujocoContactSolver::solveGroupCacheFriendlySetup(
       const btManifoldPoint& point = manifold->getContactPoint(j);
       const ContactGeom& geom_a = body_a.geom_of_part(point.m_index0);
       const ContactGeom& geom_b = body_b.geom_of_part(point.m_index1);
-      const bool face_path =
-          !(geom_a.box && geom_b.box) ||
-          box_box_face_path(*object_a, point.m_index0, geom_a, *object_b, point.m_index1, geom_b);
       const MujocoContactDistance distance =
-          mujoco_contact_distance(point.getDistance(), geom_a, geom_b, face_path);
+          mujoco_contact_distance(point.getDistance(), geom_a, geom_b);
       if (!distance.active) continue;
       add_contact(object_a, object_b, a, b, mix_contact_materials(geom_a.material, geom_b.material),
                   geom_a.inverse_weight + geom_b.inverse_weight, distance.r, point, infoGlobal);

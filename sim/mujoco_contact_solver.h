@@ -92,18 +92,8 @@ struct MujocoContactDistance {
   bool active = false;
   double r = 0.0;
 };
-// `box_face_path`: for two boxes, whether mjc_BoxBox takes its face path (which halves the
-// distance; mujoco_box_box_face_path) rather than its edge-edge path (the whole distance).
 MujocoContactDistance mujoco_contact_distance(double bullet_distance, const ContactGeom& a,
-                                              const ContactGeom& b, bool box_face_path = true);
-
-// Whether MuJoCo 2.2's mjc_BoxBox collides two boxes (centres p_W1, p_W2, orientations R_W1,
-// R_W2, half extents size1, size2) through its face path: its separating-axis test finds the
-// axis of least penetration among the six face normals, not among the nine edge cross products.
-bool mujoco_box_box_face_path(const Eigen::Matrix3d& R_W1, const Eigen::Vector3d& p_W1,
-                              const Eigen::Vector3d& size1, const Eigen::Matrix3d& R_W2,
-                              const Eigen::Vector3d& p_W2, const Eigen::Vector3d& size2,
-                              double margin_m);
+                                              const ContactGeom& b);
 
 // ---------------------------------------------------------------------------------------------
 // The solver

@@ -45,31 +45,6 @@ TEST(MujocoContactDistance, BoxesReportHalfTheirDepthLessTheMargin) {
   ContactGeom cube;
   cube.box = true;
   EXPECT_NEAR(mujoco_contact_distance(-0.0003, cube, table).r, -0.00015, 1e-12);
-  // On mjc_BoxBox's edge-edge path, the whole depth: the force grows from 0 at the margin's edge.
-  EXPECT_NEAR(mujoco_contact_distance(-0.0003, cube, table, /*box_face_path=*/false).r, -0.0003,
-              1e-12);
-}
-
-// mjc_BoxBox's path: a fingertip pressed flat into the table is a face contact (the setups' press,
-// distance -0.00245 measured with MuJoCo); a finger pad turned a few mrad against a grasped
-// cube's face, touching it at the margin's edge, is an edge-edge one (MuJoCo reports 0.0005-0.0008
-// there, more than the face path's half margin).
-TEST(MujocoBoxBoxPath, FlatPressIsFacePathTurnedPadOnACubeIsEdgePath) {
-  const Eigen::Vector3d finger_size(0.0385, 0.007, 0.0135);
-  const Eigen::Vector3d table_size(0.25, 0.35, 0.2);
-  // Fingertip (its x along world -z) 4.9 mm into the table top at z 0.4.
-  const Eigen::Matrix3d R_down =
-      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  EXPECT_TRUE(mujoco_box_box_face_path(R_down, Eigen::Vector3d(1.3, 0.75, 0.4 + 0.0385 - 0.0049),
-                                       finger_size, Eigen::Matrix3d::Identity(),
-                                       Eigen::Vector3d(1.3, 0.75, 0.2), table_size, 0.001));
-  // A cube of 2.5 cm half size, its face 0.9 mm from the pad, the pad turned 2 mrad about z.
-  const Eigen::Vector3d cube_size = Eigen::Vector3d::Constant(0.025);
-  const Eigen::Matrix3d R_pad =
-      Eigen::AngleAxisd(0.002, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_down;
-  EXPECT_FALSE(mujoco_box_box_face_path(
-      R_pad, Eigen::Vector3d(1.25, 0.65 + 0.025 + 0.0009 + 0.007, 0.57), finger_size,
-      Eigen::Matrix3d::Identity(), Eigen::Vector3d(1.25, 0.65, 0.57), cube_size, 0.001));
 }
 
 // ---------------------------------------------------------------------------------------------
