@@ -164,8 +164,7 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
   // servo implicit. With the MJCF's armature of 100 and the explicit actuator they close and hold
   // as MuJoCo's to 0.01 mm, but a lifted cube slips out of them several times faster than out
   // of MuJoCo's and drops within 100 steps (docs/physics.md).
-  exact_fingers_ = options_.exact_mujoco_joints && options_.block_gripper;
-  if (!options_.block_gripper || exact_fingers_)
+  if (!options_.block_gripper || exact_fingers())
     finger_joint_indices_ = {model_->joint_index(kFingerJointNames[0]),
                              model_->joint_index(kFingerJointNames[1])};
   // The exact model's joints of the robot's body: the MJCF's torso (starting at
@@ -204,7 +203,7 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
     drive.damping = model_->joints()[body_joint.joint].damping;
     arm.push_back(drive);
   }
-  if (exact_fingers_)
+  if (exact_fingers())
     for (int joint : finger_joint_indices_) {
       JointDrive drive;
       drive.joint = joint;
@@ -225,7 +224,7 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
       const JointInfo& info = model_->joints()[body_joint.joint];
       joints.push_back({info.velocity_index, body_joint.armature, info.damping});
     }
-    if (exact_fingers_)
+    if (exact_fingers())
       for (int joint : finger_joint_indices_)
         joints.push_back(
             {model_->joints()[joint].velocity_index, kFingerArmature_kg, kFingerDamping_N_s_m});
@@ -273,7 +272,7 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
   arm_limits_ = std::make_unique<SoftJointLimitConstraint>(
       *model_, limited, SoftConstraintParameters{}, std::move(limit_inverse_weights));
   world_.add_multibody_constraint(arm_limits_.get());
-  if (exact_fingers_) {
+  if (exact_fingers()) {
     finger_limits_ = std::make_unique<SoftJointLimitConstraint>(
         *model_, std::vector<int>(finger_joint_indices_.begin(), finger_joint_indices_.end()),
         kFingerLimitParameters, std::vector<double>(2, kBenchmarkFingerDofInverseWeight));
@@ -413,7 +412,7 @@ void FetchRobot::step(const Eigen::Vector4d& action, const Eigen::Isometry3d* X_
   set_action(action, X_WGripper_anchor);
   world_.step(kSubstepsPerEnvStep);
   // The benchmark's _step_callback: blocked fingers are put back at 0 (their velocities kept).
-  if (exact_fingers_) {
+  if (exact_fingers()) {
     for (int joint : finger_joint_indices_) model_->set_joint_position(joint, 0.0);
     model_->update_kinematics();
   }

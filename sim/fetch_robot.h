@@ -155,9 +155,9 @@ class FetchRobot {
   std::unique_ptr<SoftJointLimitConstraint> arm_limits_;  // MuJoCo's soft limits of the arm
   // The exact fingers' soft limits.
   std::unique_ptr<SoftJointLimitConstraint> finger_limits_;
-  // The blocked fingers are the MJCF's slide joints (the exact model), reset to 0 after every
-  // step.
-  bool exact_fingers_ = false;
+  // Whether the blocked fingers are the MJCF's slide joints (the exact model), reset to 0 after
+  // every step.
+  bool exact_fingers() const { return options_.exact_mujoco_joints && options_.block_gripper; }
   // joint_inertia_ steps the free motion (PhysicsWorld::add_free_motion).
   bool free_motion_ = false;
   std::unique_ptr<JointSpringDamperConstraint> finger_drive_;

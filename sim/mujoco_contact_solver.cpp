@@ -36,6 +36,22 @@ std::array<int, 4> manifold_order_key(const btPersistentManifold& manifold) {
           points ? manifold.getContactPoint(0).m_index1 : -1};
 }
 
+// One part of a collider's shape: a compound's child, or the lone shape itself (index -1, as
+// Bullet's contact points number the parts), with its pose in world.
+struct ShapePart {
+  const btCollisionShape* shape;
+  Eigen::Isometry3d X_WP;
+  int index;
+};
+int part_count(const btCollisionShape& shape) {
+  return shape.isCompound() ? static_cast<const btCompoundShape&>(shape).getNumChildShapes() : 1;
+}
+ShapePart shape_part(const btCollisionShape& shape, const Eigen::Isometry3d& X_WO, int part) {
+  if (!shape.isCompound()) return {&shape, X_WO, -1};
+  const auto& compound = static_cast<const btCompoundShape&>(shape);
+  return {compound.getChildShape(part), X_WO * to_eigen(compound.getChildTransform(part)), part};
+}
+
 // A cylinder along its local z (MuJoCo's cylinder geom).
 bool is_z_cylinder(const btCollisionShape& shape) {
   return shape.getShapeType() == CYLINDER_SHAPE_PROXYTYPE &&
@@ -366,18 +382,12 @@ void MujocoContactSolver::add_plane_mesh_contacts(btCollisionObject* object_a,
   // Each convex hull of the collider (a lone hull, or a compound's: one MuJoCo geom each).
   const btCollisionShape& shape = *hull.getCollisionShape();
   const Eigen::Isometry3d X_WC = to_eigen(hull.getWorldTransform());
-  const int parts =
-      shape.isCompound() ? static_cast<const btCompoundShape&>(shape).getNumChildShapes() : 1;
-  for (int part = 0; part < parts; ++part) {
-    const btCollisionShape* child =
-        shape.isCompound() ? static_cast<const btCompoundShape&>(shape).getChildShape(part)
-                           : &shape;
+  for (int part = 0; part < part_count(shape); ++part) {
+    const ShapePart hull_part = shape_part(shape, X_WC, part);
+    const btCollisionShape* child = hull_part.shape;
     if (child->getShapeType() != CONVEX_HULL_SHAPE_PROXYTYPE) continue;
-    const Eigen::Isometry3d X_WH =
-        shape.isCompound()
-            ? X_WC * to_eigen(static_cast<const btCompoundShape&>(shape).getChildTransform(part))
-            : X_WC;
-    const int part_index = shape.isCompound() ? part : -1;
+    const Eigen::Isometry3d& X_WH = hull_part.X_WP;
+    const int part_index = hull_part.index;
     const ContactGeom& hull_geom = hull_body.geom_of_part(part_index);
     // The hull's vertices (its shape's own, without Bullet's margin).
     const auto& hull_shape = static_cast<const btConvexHullShape&>(*child);
@@ -436,18 +446,12 @@ void MujocoContactSolver::add_convex_contacts(btCollisionObject* object_a,
                Eigen::Vector3d(1, 1, 0) * cylinder_geom.material.margin_m;
   const btCollisionShape& shape = *boxes.getCollisionShape();
   const Eigen::Isometry3d X_WO = to_eigen(boxes.getWorldTransform());
-  const int parts =
-      shape.isCompound() ? static_cast<const btCompoundShape&>(shape).getNumChildShapes() : 1;
-  for (int part = 0; part < parts; ++part) {
-    const auto& box = static_cast<const btBoxShape&>(
-        shape.isCompound() ? *static_cast<const btCompoundShape&>(shape).getChildShape(part)
-                           : shape);
-    const int part_index = shape.isCompound() ? part : -1;
+  for (int part = 0; part < part_count(shape); ++part) {
+    const ShapePart box_part = shape_part(shape, X_WO, part);
+    const auto& box = static_cast<const btBoxShape&>(*box_part.shape);
+    const int part_index = box_part.index;
     const ContactGeom& box_geom = boxes_body.geom_of_part(part_index);
-    const Eigen::Isometry3d X_WB =
-        shape.isCompound()
-            ? X_WO * to_eigen(static_cast<const btCompoundShape&>(shape).getChildTransform(part))
-            : X_WO;
+    const Eigen::Isometry3d& X_WB = box_part.X_WP;
     MujocoConvexGeom geom2;
     geom2.kind = MujocoConvexGeom::Kind::kBox;
     geom2.R_WG = X_WB.linear();
