@@ -47,12 +47,14 @@ FloorGeometry floor_of(FetchTaskKind kind) {
   return {{0.8, 0.75}, {0.85, 0.7}};
 }
 
-// Start pose of the object before setup settles it (just above the table, not half-sunk as in
-// the MJCF, which Bullet would eject violently).
+// Start pose of the object before the setup: the MJCF's initial_qpos, half-sunk into the table
+// (the cube 2.5 cm, the puck 1 cm). MuJoCo's soft contacts push it out during the setup, and
+// ours do the same: it leaves the setup in MuJoCo's state (the puck rocking on its rim as
+// MuJoCo's, which decides how it creeps in every episode).
 Eigen::Isometry3d object_start_pose(FetchTaskKind kind) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = kind == FetchTaskKind::kSlide ? Eigen::Vector3d(1.7, 1.1, 0.42)
-                                                  : Eigen::Vector3d(1.25, 0.53, 0.425);
+  X.translation() = kind == FetchTaskKind::kSlide ? Eigen::Vector3d(1.7, 1.1, 0.41)
+                                                  : Eigen::Vector3d(1.25, 0.53, 0.4);
   return X;
 }
 
@@ -98,8 +100,7 @@ FetchEnv::FetchEnv(const FetchTaskConfig& config, const std::string& urdf_path) 
 
   // _env_setup: the weld pulls the gripper to its start for 200 substeps, the object settles.
   pre_setup_joints_ = robot_->model().joint_state();
-  run_setup();
-  initial_gripper_xpos_ = robot_->p_WGrip();
+  initial_gripper_xpos_ = run_setup();
   initial_joints_ = robot_->model().joint_state();
   if (config_.has_object) {
     initial_object_pose_ = world_->body_pose(object_);
@@ -167,8 +168,8 @@ void FetchEnv::build_scene(const std::string& urdf_path) {
   }
 }
 
-void FetchEnv::run_setup(const std::optional<Eigen::Vector2d>& p_WTarget_xy) {
-  robot_->setup(config_.gripper_extra_height_m, p_WTarget_xy);
+Eigen::Vector3d FetchEnv::run_setup(const std::optional<Eigen::Vector2d>& p_WTarget_xy) {
+  return robot_->setup(config_.gripper_extra_height_m, p_WTarget_xy);
 }
 
 void FetchEnv::start_gripper_at(const Eigen::Vector2d& p_WGrip_xy) {

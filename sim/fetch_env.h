@@ -87,8 +87,9 @@ class FetchEnv : public rl::GoalEnv {
  private:
   void build_scene(const std::string& urdf_path);
   // The benchmark's setup pull from the current state (200 substeps), towards p_WTarget_xy
-  // instead of the benchmark's setup target xy when given (FetchRobot::setup).
-  void run_setup(const std::optional<Eigen::Vector2d>& p_WTarget_xy = {});
+  // instead of the benchmark's setup target xy when given (FetchRobot::setup). Returns the
+  // benchmark's initial_gripper_xpos (the grip point at the start of the last substep).
+  Eigen::Vector3d run_setup(const std::optional<Eigen::Vector2d>& p_WTarget_xy = {});
   // The gripper_xy override: from the pre-setup joint state, runs the setup pull so that the grip
   // ends at p_WGrip_xy, with the object parked at rest in its setup pose meanwhile.
   void start_gripper_at(const Eigen::Vector2d& p_WGrip_xy);

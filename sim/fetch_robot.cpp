@@ -67,6 +67,14 @@ constexpr std::array<const char*, 3> kBaseSlideJointNames = {"base_slide_x", "ba
 // (0.14) would make their contacts 2.5 times as soft as MuJoCo's.
 constexpr double kBenchmarkRightFingerInverseWeight = 0.0567499102;
 constexpr double kBenchmarkLeftFingerInverseWeight = 0.056724568;
+// The MJCF's joint origins, where it rounds the Fetch's to 0.1 mm (fetch-tasks.md section 9;
+// the fingers' are left: their pads are placed as the MJCF's either way). The grip point moves
+// by them 0.1 mm in x: with the URDF's, every episode's start and path ran 0.10-0.12 mm ahead of
+// MuJoCo's.
+const std::map<std::string, Eigen::Vector3d> kBenchmarkJointOrigins = {
+    {"torso_lift_joint", {-0.0869, 0.0, 0.3774}},  {"torso_fixed_joint", {-0.0869, 0.0, 0.3774}},
+    {"head_pan_joint", {0.0531, 0.0, 0.603}},      {"head_tilt_joint", {0.1425, 0.0, 0.058}},
+    {"shoulder_pan_joint", {0.1195, 0.0, 0.3486}}, {"gripper_axis", {0.1664, 0.0, 0.0}}};
 // The finger joints (r, l).
 constexpr std::array<const char*, 2> kFingerJointNames = {"r_gripper_finger_joint",
                                                           "l_gripper_finger_joint"};
@@ -85,6 +93,7 @@ UrdfLoadOptions fetch_load_options(const FetchRobotOptions& options) {
   UrdfLoadOptions load;
   load.X_WRoot = Eigen::Isometry3d::Identity();
   load.X_WRoot.translation() = options.p_WBase;
+  load.joint_origin_overrides = kBenchmarkJointOrigins;
   if (options.exact_mujoco_joints) {
     load.base_slide_joints = true;
     load.base_slide_damping = kBenchmarkBaseSlideDamping;
@@ -380,8 +389,8 @@ void FetchRobot::restore(const JointState& state) {
 // Control
 // ---------------------------------------------------------------------------------------------
 
-void FetchRobot::setup(double gripper_extra_height_m,
-                       const std::optional<Eigen::Vector2d>& p_WTarget_xy) {
+Eigen::Vector3d FetchRobot::setup(double gripper_extra_height_m,
+                                  const std::optional<Eigen::Vector2d>& p_WTarget_xy) {
   // The benchmark's _env_setup: the weld pulls the grip straight to its target for 10 env steps.
   Eigen::Vector3d p_WT =
       p_WGrip() + Eigen::Vector3d(-0.498, 0.005, -0.431 + gripper_extra_height_m);
@@ -389,7 +398,10 @@ void FetchRobot::setup(double gripper_extra_height_m,
   if (finger_drive_)
     for (int f = 0; f < 2; ++f) finger_drive_->drive(f).target_position = 0.0;
   weld_->set_target(downward_target(p_WT));
-  world_.step(10 * kSubstepsPerEnvStep);
+  world_.step(10 * kSubstepsPerEnvStep - 1);
+  const Eigen::Vector3d p_WGrip_before_last_substep = p_WGrip();
+  world_.step(1);
+  return p_WGrip_before_last_substep;
 }
 
 void FetchRobot::set_action(const Eigen::Vector4d& action,

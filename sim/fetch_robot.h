@@ -120,8 +120,12 @@ class FetchRobot {
   // With `p_WTarget_xy` (world xy, m), the target's xy is replaced by it; its z and orientation
   // stay the benchmark's. FetchEnv's gripper_xy reset override runs this from the pre-setup
   // state.
-  void setup(double gripper_extra_height_m,
-             const std::optional<Eigen::Vector2d>& p_WTarget_xy = {});
+  //
+  // Returns the benchmark's initial_gripper_xpos: the grip point at the start of the last
+  // substep, where the benchmark reads it (site_xpos after mj_step is computed before the step
+  // integrates). The robot itself is left at the end of the last substep.
+  Eigen::Vector3d setup(double gripper_extra_height_m,
+                        const std::optional<Eigen::Vector2d>& p_WTarget_xy = {});
   // Sets the controls for one env step from a 4-D action (clipped to [-1, 1]): the weld target
   // is re-anchored at the gripper's current pose plus 0.05 m * a[0:3], with the fixed downward
   // orientation; each finger's servo target is clip(q + a[3], 0, 0.2) (unless blocked).

@@ -17,21 +17,11 @@ FreeBodyDamping::~FreeBodyDamping() {
   world_.remove_substep_listener(this);
 }
 
-void FreeBodyDamping::before_substep(double dt_s) {
+void FreeBodyDamping::before_substep(double /*dt_s*/) {
   if (body_.getInvMass() <= 0 || damping_ <= 0) return;
-  // Translation: M = m on each world axis.
-  const btScalar mass = 1.0 / body_.getInvMass();
-  body_.setLinearVelocity(body_.getLinearVelocity() * (mass / (mass + dt_s * damping_)));
-  // Rotation: M = I_i about each principal axis (the body frame's axes).
-  const btMatrix3x3& R_WB = body_.getWorldTransform().getBasis();
-  btVector3 w_B = R_WB.transpose() * body_.getAngularVelocity();
-  const btVector3& inverse_inertia = body_.getInvInertiaDiagLocal();
-  for (int i = 0; i < 3; ++i) {
-    if (inverse_inertia[i] <= 0) continue;
-    const btScalar inertia = 1.0 / inverse_inertia[i];
-    w_B[i] *= inertia / (inertia + dt_s * damping_);
-  }
-  body_.setAngularVelocity(R_WB * w_B);
+  // The same coefficient on every dof: -b w about the principal axes is -b w in world.
+  body_.applyCentralForce(-damping_ * body_.getLinearVelocity());
+  body_.applyTorque(-damping_ * body_.getAngularVelocity());
 }
 
 }  // namespace nsr::sim

@@ -305,7 +305,10 @@ void Loader::collect(const urdf::Link& link, int body_index, const Eigen::Isomet
     const urdf::Joint& joint = *link.child_joints[i];
     const urdf::Link& child_link = *link.child_links[i];
     const std::string element = "joint '" + joint.name + "'";
-    const Eigen::Isometry3d X_FJ = to_isometry(joint.parent_to_joint_origin_transform);
+    Eigen::Isometry3d X_FJ = to_isometry(joint.parent_to_joint_origin_transform);
+    if (auto origin = options_.joint_origin_overrides.find(joint.name);
+        origin != options_.joint_origin_overrides.end())
+      X_FJ.translation() = origin->second;
     const Eigen::Vector3d axis = to_eigen(joint.axis);
 
     auto locked = options_.locked_joints.find(joint.name);
@@ -470,6 +473,9 @@ std::unique_ptr<RobotModel> Loader::load() {
   const urdf::ModelInterfaceSharedPtr urdf_model = parse();
   const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
   if (!root) fail("robot", "has no root link");
+  for (const auto& [name, origin] : options_.joint_origin_overrides)
+    if (!urdf_model->getJoint(name))
+      fail("joint '" + name + "'", "origin override for a joint the URDF does not have");
 
   Body base;
   base.primary_link = root->name;

@@ -60,6 +60,10 @@ struct UrdfLoadOptions {
   double base_slide_damping = 0.0;  // N s/m
   // Limits and damping used instead of the URDF's for the named (limited, moving) joints.
   std::map<std::string, JointOverride> joint_overrides;
+  // Joint origins (the translation of parent_to_joint_origin_transform, m) used instead of the
+  // URDF's for the named joints: the benchmark's MJCF rounds the Fetch's to 0.1 mm. Naming a
+  // joint the URDF does not have is an error.
+  std::map<std::string, Eigen::Vector3d> joint_origin_overrides;
   // Mass properties used instead of the URDF's for the named links (a simulation model may
   // differ from the robot description, as the benchmark's fingers do).
   std::map<std::string, InertialOverride> inertial_overrides;

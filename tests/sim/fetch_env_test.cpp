@@ -423,7 +423,7 @@ TEST(FetchEnvObservation, ResetRestoresThePostSetupState) {
     env->reset(std::uint64_t{1});
     for (int t = 0; t < 20; ++t) env->step(random_action(rng));
     const Eigen::VectorXd obs = env->reset().observation;
-    EXPECT_NEAR((obs.head<3>() - env->initial_gripper_position()).norm(), 0, 1e-12);
+    EXPECT_NEAR((obs.head<3>() - after_setup.head<3>()).norm(), 0, 1e-12);
     if (task == "FetchReach") {
       EXPECT_TRUE(bit_equal(obs, after_setup));
       continue;
@@ -778,6 +778,7 @@ TEST(FetchEnvReset, GripperXyOverrideStartsThereAndLeavesNoTrace) {
     SCOPED_TRACE(task);
     std::unique_ptr<FetchEnv> env = make_fetch_env(task);
     const Eigen::Vector3d p_WGrip0 = env->initial_gripper_position();
+    const Eigen::Vector3d p_WStart = env->observation().observation.head<3>();  // after setup
     for (const Eigen::Vector2d& offset : {Eigen::Vector2d(0.0061, -0.0002),  // MuJoCo's Push start
                                           Eigen::Vector2d(0.08, -0.06)}) {
       const Eigen::Vector2d p_WRequest = p_WGrip0.head<2>() + offset;
@@ -813,7 +814,7 @@ TEST(FetchEnvReset, GripperXyOverrideStartsThereAndLeavesNoTrace) {
     // After an override episode a plain reset is the normal post-setup start, to the last bit.
     run_episode(*env, 9, 200, 50, overrides);
     const Episode plain = run_episode(*env, 7, 100);
-    EXPECT_TRUE(bit_equal(plain.obs[0].head<3>(), p_WGrip0));
+    EXPECT_TRUE(bit_equal(plain.obs[0].head<3>(), p_WStart));
     std::unique_ptr<FetchEnv> other = make_fetch_env(task);
     expect_identical(plain, run_episode(*other, 7, 100), "plain reset after an override");
   }
@@ -907,12 +908,17 @@ TEST(FetchEnvSetup, InitialGripperPositions) {
               << ", diff (mm) " << (1000 * diff).transpose() << ", |diff| " << 1000 * diff.norm()
               << " mm\n"
               << std::defaultfloat << std::setprecision(6);
-    // The benchmark's own straight setup pull. Reach and PickAndPlace end in free space 0.1 mm
-    // from MuJoCo's; Push and Slide land on the table on the way and slide on, ending 0.4 and
-    // 0.6 mm from it (docs/physics.md).
-    const double tolerance = 0.001;
+    // The benchmark's own straight setup pull, with the MJCF's rounded joint origins. Reach and
+    // PickAndPlace end in free space within 1 um of MuJoCo's; Push and Slide land on the table
+    // on the way and slide on, ending 0.02 mm from it (docs/physics.md).
+    const double tolerance = 0.0001;
     EXPECT_LT(diff.norm(), tolerance) << task;
-    EXPECT_NEAR((env->reset(std::uint64_t{0}).observation.head<3>() - p).norm(), 0, 1e-9) << task;
+    // initial_gripper_xpos is read at the start of the setup's last substep, as the benchmark
+    // reads it; an episode starts where that substep ends (MuJoCo: Reach at rest, Slide's grip
+    // still moving 0.06 mm per substep).
+    const Eigen::Vector3d p_start = env->reset(std::uint64_t{0}).observation.head<3>();
+    EXPECT_NEAR((p_start - env->robot().p_WGrip()).norm(), 0, 1e-12) << task;
+    EXPECT_LT((p_start - p).norm(), 0.0001) << task;
   }
 }
 
@@ -931,6 +937,44 @@ TEST(FetchEnvSetup, BlockedFingersEndTheSetupAsMujocos) {
         << task << " " << gripper_state.transpose();
     env->step(Eigen::Vector4d::Zero());
     EXPECT_EQ(env->observation().observation.segment<2>(9).norm(), 0.0) << task;
+  }
+}
+
+// The object starts half-sunk as the MJCF puts it and the soft contacts push it out during the
+// setup, with MuJoCo's free-joint damping; it leaves the setup in MuJoCo's state (MuJoCo 2.2.2,
+// measured with ../shared/tools/mujoco_fetch: qpos and qvel of object0:joint after _env_setup).
+// The cube is still rising; the puck rocks on its rim about x and creeps, and every episode
+// starts so (a reset restores this velocity).
+TEST(FetchEnvSetup, ObjectEndsTheSetupInMujocosState) {
+  struct Case {
+    std::string task;
+    Eigen::Vector3d p_WO;
+    Eigen::Quaterniond q_WO;  // w, x, y, z
+    Eigen::Vector3d v_WO;     // m/s
+    Eigen::Vector3d w_O;      // rad/s, in the object's frame (MuJoCo's free joint)
+  };
+  const std::vector<Case> cases = {{"FetchPush",
+                                    {1.24999978, 0.529999858, 0.424702091},
+                                    {1, 0, 0, 0},
+                                    {0, 0, 0.00117069414},
+                                    {0, 0, 0}},
+                                   {"FetchSlide",
+                                    {1.6997864, 1.10016693, 0.414022562},
+                                    {0.999952171, -0.0026652862, 3.71954817e-05, -0.00941010552},
+                                    {-0.00106784872, -0.000132245595, 0.00180903835},
+                                    {0.46626656, -0.00220303617, -0.120761197}}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.task);
+    std::unique_ptr<FetchEnv> env = make_fetch_env(c.task);
+    const Eigen::Isometry3d X_WO = env->X_WObject();
+    EXPECT_LT((X_WO.translation() - c.p_WO).norm(), 2e-6) << X_WO.translation().transpose();
+    EXPECT_LT(Eigen::Quaterniond(X_WO.linear()).angularDistance(c.q_WO.normalized()), 2e-4);
+    // The observation carries the velocities times dt (world frame).
+    const Eigen::VectorXd& o = env->observation().observation;
+    const Eigen::Vector3d v_WO = o.segment<3>(14) / 0.04 + o.segment<3>(20) / 0.04;  // + grip's
+    const Eigen::Vector3d w_WO = o.segment<3>(17) / 0.04;
+    EXPECT_LT((v_WO - c.v_WO).norm(), 2e-5) << v_WO.transpose();
+    EXPECT_LT((w_WO - c.q_WO.normalized() * c.w_O).norm(), 0.01) << w_WO.transpose();
   }
 }
 

@@ -212,32 +212,35 @@ struct TraceCase {
 const std::vector<TraceCase> kTraces = {
     {"reach_demo",
      "FetchReach",
-     {0.0003, 0.0003, 0.015},
-     "free space: 0.10 mm on average and at worst (0.45 mm with 10 sequential-impulse sweeps "
-     "instead of the Newton solve)"},
+     {0.00005, 0.00005, 0.015},
+     "free space: below 0.005 mm on average and at worst with the MJCF's rounded joint origins "
+     "(0.10 mm with the URDF's, 0.45 mm with 10 sequential-impulse sweeps instead of the Newton "
+     "solve)"},
     {"push_demo",
      "FetchPush",
-     {0.0003, 0.0003, 0.001},
-     "0.12 mm mean, 0.14 mm at worst, block 0.43 mm (0.24 / 0.28 / 1.5 mm while the blocked "
-     "fingers were welded)"},
+     {0.0003, 0.0005, 0.004},
+     "0.08 mm mean, 0.17 mm at worst, block 1.4 mm, decided in the push's impact (0.12 / 0.14 / "
+     "0.43 mm with the URDF's joint origins and damping on the start velocity; 0.24 / 0.28 / 1.5 "
+     "mm while the blocked fingers were welded)"},
     {"slide_demo_b",
      "FetchSlide",
-     {0.0005, 0.0005, 0.05},
-     "0.22 mm mean, 0.29 mm at worst; the puck ends 29 mm off: the creep on its rim before and "
-     "after the launch is chaotic (the same model ends it 136 mm off from a puck at rest, 60 mm "
-     "from MuJoCo's post-setup velocity; MuJoCo's own model variants put it 5-69 mm from "
-     "MuJoCo's, docs/physics.md)"},
+     {0.0005, 0.0008, 0.05},
+     "0.16 mm mean, 0.24 mm at worst; the puck ends 21.5 mm off: it follows MuJoCo's to 0.4 mm "
+     "through the launch and the slide, then its creep on its rim is chaotic (MuJoCo's own puck "
+     "ends a median 17 mm and up to 31 mm elsewhere when one action of the pusher's approach "
+     "changes by 1e-6, docs/physics.md)"},
     {"reach_random_301",
      "FetchReach",
-     {0.0003, 0.0003, 0.015},
+     {0.00005, 0.00005, 0.015},
      "uniform random actions, fingers on and off the table, shoulder_lift past its limit as far "
-     "as MuJoCo's soft limit lets it: 0.10 mm mean and at worst (0.62 / 3.1 mm while the blocked "
-     "fingers were welded, 10.4 / 18.3 mm with rigid contacts and hard limits)"},
+     "as MuJoCo's soft limit lets it: 0.01 mm at worst (0.10 mm with the URDF's joint origins, "
+     "0.62 / 3.1 mm while the blocked fingers were welded, 10.4 / 18.3 mm with rigid contacts "
+     "and hard limits)"},
     {"push_random_302",
      "FetchPush",
-     {0.0003, 0.0003, 0.001},
-     "0.12 mm mean and at worst, the block 0.40 mm off (3.5 / 5.9 / 27 mm while the blocked "
-     "fingers were welded)"},
+     {0.0001, 0.0001, 0.001},
+     "0.02 mm mean and at worst, the block 0.20 mm off (0.12 / 0.12 / 0.40 mm with the URDF's "
+     "joint origins, 3.5 / 5.9 / 27 mm while the blocked fingers were welded)"},
     {"pick_random_303",
      "FetchPickAndPlace",
      {0.003, 0.005, 0.015},
@@ -272,19 +275,18 @@ TEST_P(MujocoTrace, ReplayFromTheEnvsOwnStartFollowsMujoco) {
   EXPECT_LE(r.final_object, c.bounds.final_object);
 }
 
-// The Slide launch and slide: the puck creeps on its rim until the fingers strike it at step 20
-// (MuJoCo's MPR contacts, their round-wall normals sending it sideways as MuJoCo's), then slides
-// 27 cm by step 34. Its creep before the strike is chaotic (it starts from this model's own
-// post-setup rocking), which leaves it 0.3 mm off MuJoCo's when struck; launched within 0.4 % of
-// MuJoCo's speed, it is 6.6 mm off after the slide (8 mm allowed), and departs further in the
-// creep after it.
+// The Slide launch and slide: the puck rocks on its rim and creeps until the fingers strike it at
+// step 19 (MuJoCo's MPR contacts, their round-wall normals sending it sideways as MuJoCo's), then
+// slides 27 cm by step 34. Its rocking is MuJoCo's from the setup on (the MJCF's start, half-sunk;
+// MuJoCo's damping of the free joint), so it creeps with MuJoCo's to within 1 um before the strike
+// and is 0.4 mm off after the slide (1 mm allowed); it departs in the chaotic creep after it.
 TEST(MujocoTraceSlide, PuckFollowsMujocoThroughTheLaunchAndTheSlide) {
   const TraceCase& c = kTraces[2];
   ASSERT_EQ(c.name, "slide_demo_b");
   const Replay r = replay(c.id, c.name, c.bounds);
   ASSERT_GT(r.object_error.size(), 35u);
-  for (std::size_t k = 0; k < 20; ++k) EXPECT_LT(r.object_error[k], 0.001) << "row " << k;
-  for (std::size_t k = 20; k <= 34; ++k) EXPECT_LT(r.object_error[k], 0.008) << "row " << k;
+  for (std::size_t k = 0; k < 19; ++k) EXPECT_LT(r.object_error[k], 0.00002) << "row " << k;
+  for (std::size_t k = 19; k <= 34; ++k) EXPECT_LT(r.object_error[k], 0.001) << "row " << k;
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedTraces, MujocoTrace, ::testing::ValuesIn(kTraces),

@@ -534,6 +534,50 @@ TEST(UrdfLoaderTest, KinematicsWithRootPose) {
     expect_arm_kinematics(*arm.model, options.X_WRoot, shoulder, elbow, slider);
 }
 
+// A joint origin override replaces the translation of that joint's origin (a moving and a fixed
+// joint here), keeps its rotation, and moves every frame below it by the change, expressed in the
+// parent frame; naming a joint the URDF does not have is a one-line error.
+TEST(UrdfLoaderTest, JointOriginOverrideMovesTheChildFrames) {
+  LoadedArm plain;
+  UrdfLoadOptions options;
+  const Eigen::Vector3d elbow_origin(0.3001, -0.0101, 0.0202);  // URDF (0.3, -0.01, 0.02)
+  const Eigen::Vector3d wrist_origin(0.2, 0.03, 0.0504);        // URDF (0.2, 0.03, 0.05)
+  options.joint_origin_overrides = {{"elbow", elbow_origin}, {"wrist_fixed", wrist_origin}};
+  LoadedArm moved(options);
+  for (RobotModel* model : {plain.model.get(), moved.model.get()}) {
+    model->set_joint_position(model->joint_index("shoulder"), 0.4);
+    model->set_joint_position(model->joint_index("elbow"), -0.7);
+    model->update_kinematics();
+  }
+  const auto X = [](const LoadedArm& arm, const char* frame) {
+    return arm.model->X_WF(arm.model->frame_index(frame));
+  };
+  // The upper arm is above both joints: unchanged.
+  expect_isometry_near(X(moved, "upper_arm"), X(plain, "upper_arm"), 1e-12, "upper_arm");
+  // The forearm: its origin moves by the change in the upper arm's frame, rotation unchanged.
+  const Eigen::Isometry3d X_WU = X(plain, "upper_arm");
+  const Eigen::Vector3d elbow_change = elbow_origin - Eigen::Vector3d(0.3, -0.01, 0.02);
+  EXPECT_LE((X(moved, "forearm").translation() - X(plain, "forearm").translation() -
+             X_WU.linear() * elbow_change)
+                .norm(),
+            1e-12);
+  EXPECT_LE((X(moved, "forearm").linear() - X(plain, "forearm").linear()).cwiseAbs().maxCoeff(),
+            1e-12);
+  // The hand, below both: the forearm's shift plus the wrist's change in the forearm's frame.
+  const Eigen::Vector3d wrist_change = wrist_origin - Eigen::Vector3d(0.2, 0.03, 0.05);
+  EXPECT_LE((X(moved, "hand").translation() - X(plain, "hand").translation() -
+             X_WU.linear() * elbow_change - X(plain, "forearm").linear() * wrist_change)
+                .norm(),
+            1e-12);
+
+  UrdfLoadOptions unknown;
+  unknown.joint_origin_overrides = {{"knee", Eigen::Vector3d::Zero()}};
+  const std::string message = load_error(urdf_fixture("two_link_arm.urdf"), unknown);
+  EXPECT_THAT(message, HasSubstr("two_link_arm.urdf"));
+  EXPECT_THAT(message, HasSubstr("knee"));
+  EXPECT_EQ(message.find('\n'), std::string::npos);
+}
+
 // A prismatic joint translates its child along its axis (in the joint frame) by q, and moves
 // nothing else: finger - finger(0) = q * R_W(joint) axis.
 TEST(UrdfLoaderTest, PrismaticJointTranslatesAlongAxis) {
