@@ -30,6 +30,15 @@ if(NSR_NATIVE_ARCH)
 endif()
 
 option(NSR_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(NSR_BUILD_PYTHON "Build the nsr_bullet Python package (python/, needs python3-pybind11)" ON)
+if(NSR_BUILD_PYTHON)
+  # The libraries are linked into the Python extension, a shared object. Without semantic
+  # interposition (GCC's default for -fPIC allows it) calls within a library stay direct.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-fno-semantic-interposition)
+  endif()
+endif()
 option(NSR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 # Where the robot description and meshes live; compiled into the binaries as the default.
@@ -57,6 +66,9 @@ add_subdirectory(rl)
 add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(experiments)
+if(NSR_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(NSR_BUILD_TESTS)
   enable_testing()

@@ -15,7 +15,10 @@ TrainedPolicy load_trained_policy(const std::filesystem::path& checkpoint_or_fol
   if (!std::filesystem::exists(checkpoint))
     throw std::runtime_error(checkpoint.string() + ": no such checkpoint");
   TrainedPolicy policy;
-  policy.config = RunFolder(checkpoint.parent_path()).load_config();
+  // A bare file name's run folder is the working directory (named ".", not "").
+  const std::filesystem::path folder =
+      checkpoint.has_parent_path() ? checkpoint.parent_path() : std::filesystem::path(".");
+  policy.config = RunFolder(folder).load_config();
   policy.config.threads = 1;
   const std::string task = policy.config.task;
   policy.trainer = std::make_unique<rl::Trainer>(

@@ -16,7 +16,7 @@ packages=(
   liburdfdom-dev    # URDF parsing
   libtinyxml-dev    # the XML parser under urdfdom (error positions)
   libassimp-dev     # mesh loading
-  libccd-dev        # MPR convex collision, as MuJoCo collides the Slide puck (sim/single_point_contact)
+  libccd-dev        # MPR convex collision, as MuJoCo collides the Slide puck (sim/mujoco_convex_collision)
   libosmesa6-dev    # off-screen OpenGL on the CPU (render/)
   libpng-dev        # PNG output (render/)
   libavcodec-dev    # H.264 encoding and decoding of episode videos (render/video_encoder)
@@ -32,6 +32,10 @@ packages=(
   openmpi-bin       # mpirun, for those runs and the MPI equivalence test
   python3
   python3-matplotlib  # nsr plot's figures (experiments/plot.py)
+  python3-dev         # the nsr_bullet Python package's extension (python/)
+  python3-numpy       # its arrays
+  python3-pybind11    # its C++ bindings
+  python3-pytest      # its tests (tests/python)
 )
 
 # ---------------------------------------------------------------------------------------------

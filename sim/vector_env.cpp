@@ -76,6 +76,22 @@ void VectorEnv::step(const Eigen::MatrixXd& actions) {
   actions_ = nullptr;
 }
 
+void VectorEnv::step(const Eigen::MatrixXd& actions, const std::vector<char>& reset_instead) {
+  if (static_cast<int>(reset_instead.size()) != num_envs()) {
+    throw std::invalid_argument("VectorEnv::step: reset_instead has " +
+                                std::to_string(reset_instead.size()) + " entries, expected " +
+                                std::to_string(num_envs()));
+  }
+  reset_instead_ = &reset_instead;
+  try {
+    step(actions);
+  } catch (...) {
+    reset_instead_ = nullptr;
+    throw;
+  }
+  reset_instead_ = nullptr;
+}
+
 FetchEnv& VectorEnv::env(int i) { return *envs_[check_index(i)]; }
 
 const FetchEnv& VectorEnv::env(int i) const { return *envs_[check_index(i)]; }
@@ -108,7 +124,10 @@ void VectorEnv::run_part(int thread, Job job) {
       if (job == Job::kReset) {
         reset_one(i);
       } else if (job == Job::kStep) {
-        envs_[i]->step(actions_->col(i));
+        if (reset_instead_ != nullptr && (*reset_instead_)[i])
+          reset_one(i);
+        else
+          envs_[i]->step(actions_->col(i));
       }
     }
   } catch (...) {

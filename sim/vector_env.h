@@ -41,6 +41,11 @@ class VectorEnv {
   // Steps every environment: column i of `actions` (action_size x num_envs) is env i's action.
   // Throws std::invalid_argument on a wrong shape. Allocates nothing.
   void step(const Eigen::MatrixXd& actions);
+  // The same, except that every environment i with reset_instead[i] != 0 is reset (continuing
+  // its stream, as reset_env) instead of stepped, its action unused: Gymnasium's next-step
+  // autoreset of the environments whose episode ended at the previous step. Throws
+  // std::invalid_argument unless reset_instead has num_envs entries. Allocates nothing.
+  void step(const Eigen::MatrixXd& actions, const std::vector<char>& reset_instead);
 
   int num_envs() const { return static_cast<int>(envs_.size()); }
   int num_threads() const { return num_threads_; }
@@ -68,7 +73,8 @@ class VectorEnv {
 
   // The job in flight (read by the workers between the start and the end of a job).
   const Eigen::MatrixXd* actions_ = nullptr;
-  std::vector<std::exception_ptr> errors_;  // per thread
+  const std::vector<char>* reset_instead_ = nullptr;  // or nullptr: step every env
+  std::vector<std::exception_ptr> errors_;            // per thread
 
   // The pool: workers wait for a new generation, run their part, and count down `pending_`.
   std::vector<std::thread> workers_;

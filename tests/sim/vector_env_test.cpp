@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -117,6 +118,30 @@ TEST(VectorEnvTest, ResetEnvResetsOneEnvOnItsOwnStream) {
   expect_same(vec.reset_env(1), single->reset(), "reset_env continues the stream");
   EXPECT_TRUE(vec.observation(0).desired_goal == goal0);  // env 0 untouched
   EXPECT_THROW(vec.reset_env(2), std::out_of_range);
+}
+
+// A step with reset_instead resets the marked envs (continuing their streams, their actions
+// unused) and steps the others, with 1 and 2 threads alike.
+TEST(VectorEnvTest, StepResetsTheMarkedEnvsInstead) {
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(threads);
+    VectorEnv vec("FetchPush", 3, threads, 20);
+    std::vector<std::unique_ptr<FetchEnv>> singles;
+    for (int i = 0; i < 3; ++i) singles.push_back(make_fetch_env("FetchPush"));
+    vec.reset();
+    for (int i = 0; i < 3; ++i) singles[i]->reset(20 + i);
+    std::mt19937_64 rng(5);
+    const Eigen::MatrixXd first = random_actions(rng, 3);
+    vec.step(first);
+    for (int i = 0; i < 3; ++i) singles[i]->step(first.col(i));
+    const Eigen::MatrixXd second = random_actions(rng, 3);
+    vec.step(second, std::vector<char>{0, 1, 0});
+    expect_same(vec.result(0), singles[0]->step(second.col(0)), "env 0 stepped");
+    expect_same(vec.observation(1), singles[1]->reset(), "env 1 reset on its stream");
+    EXPECT_EQ(vec.env(1).elapsed_steps(), 0);
+    expect_same(vec.result(2), singles[2]->step(second.col(2)), "env 2 stepped");
+    EXPECT_THROW(vec.step(second, std::vector<char>{0, 1}), std::invalid_argument);
+  }
 }
 
 TEST(VectorEnvTest, DifferentEnvsDiffer) {
