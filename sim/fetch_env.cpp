@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace nsr::sim {
@@ -20,6 +21,8 @@ constexpr double kPuckHalfHeight_m = 0.02;
 constexpr double kObjectJointDamping = 0.01;  // the free joint's (N s/m, N m s/rad)
 constexpr double kMinObjectGripDistance_m = 0.1;
 constexpr double kMaxGoalHeightAboveTable_m = 0.45;
+// Vectors in error messages: "1, 2, 3".
+const Eigen::IOFormat kOneLine(Eigen::StreamPrecision, Eigen::DontAlignCols, ", ", ", ");
 const Eigen::Vector4d kTableColour{0.93, 0.93, 0.93, 1.0};
 const Eigen::Vector4d kFloorColour{0.2, 0.2, 0.2, 1.0};
 const Eigen::Vector4d kObjectColour{0.2, 0.2, 0.2, 1.0};
@@ -243,6 +246,7 @@ const rl::GoalObservation& FetchEnv::reset(std::optional<std::uint64_t> seed,
   goal_ = overrides.goal ? *overrides.goal : goal;
 
   elapsed_steps_ = 0;
+  diverged_.clear();
   if (stale_) stale_->valid = false;  // the benchmark's reset ends with mj_forward
   fill_observation();
   result_.reward = compute_reward(Eigen::Vector3d(result_.observation.achieved_goal), goal_);
@@ -260,6 +264,15 @@ const rl::StepResult& FetchEnv::step(const Eigen::Ref<const Eigen::VectorXd>& ac
   if (action.size() != spec_.action_size)
     throw std::invalid_argument(spec_.id + ": action has " + std::to_string(action.size()) +
                                 " components, expected " + std::to_string(spec_.action_size));
+  if (!action.allFinite()) {
+    std::ostringstream text;
+    text << spec_.id << ": action (" << action.transpose().format(kOneLine)
+         << ") has a non-finite value";
+    throw std::invalid_argument(text.str());
+  }
+  if (!diverged_.empty())
+    throw std::runtime_error(spec_.id + ": stepped after the simulation diverged (" + diverged_ +
+                             "); reset the env first");
   // PickAndPlace re-anchors the mocap at the gripper's stale pose (StaleKinematics).
   const bool stale = stale_ && stale_->valid;
   if (stale_) stale_->substeps_left = FetchRobot::kSubstepsPerEnvStep;
@@ -267,6 +280,7 @@ const rl::StepResult& FetchEnv::step(const Eigen::Ref<const Eigen::VectorXd>& ac
                stale ? &stale_->X_WGripper : nullptr);
   if (stale_) stale_->valid = true;
   ++elapsed_steps_;
+  check_physics_state();
   fill_observation();
   const Eigen::Vector3d achieved = result_.observation.achieved_goal;
   result_.reward = compute_reward(achieved, goal_);
@@ -274,6 +288,32 @@ const rl::StepResult& FetchEnv::step(const Eigen::Ref<const Eigen::VectorXd>& ac
   result_.terminated = false;
   result_.truncated = elapsed_steps_ >= spec_.max_episode_steps;
   return result_;
+}
+
+void FetchEnv::check_physics_state() {
+  std::ostringstream what;
+  // The object first: a fault there reaches the robot within the same step.
+  if (config_.has_object) {
+    const Eigen::Vector3d p = world_->body_pose(object_).translation();
+    const double v = world_->body_linear_velocity(object_).norm();
+    const double w = world_->body_angular_velocity(object_).norm();
+    if (!p.allFinite() || !std::isfinite(v) || !std::isfinite(w) || v > kMaxObjectSpeed_m_s ||
+        w > kMaxObjectAngularSpeed_rad_s)
+      what << "object0 at (" << p.transpose().format(kOneLine) << ") moving at " << v << " m/s, "
+           << w << " rad/s (bounds " << kMaxObjectSpeed_m_s << " m/s, "
+           << kMaxObjectAngularSpeed_rad_s << " rad/s)";
+  }
+  const RobotModel& model = robot_->model();
+  for (int j = 0; j < static_cast<int>(model.joints().size()) && what.tellp() == 0; ++j) {
+    const double q = model.joint_position(j), qdot = model.joint_velocity(j);
+    if (!std::isfinite(q) || !std::isfinite(qdot) || std::abs(qdot) > kMaxJointSpeed)
+      what << "joint " << model.joints()[j].name << " at " << q << " moving at " << qdot
+           << " (bound " << kMaxJointSpeed << ")";
+  }
+  if (what.tellp() == 0) return;
+  diverged_ = what.str();
+  throw std::runtime_error(spec_.id + ": the simulation diverged at step " +
+                           std::to_string(elapsed_steps_) + ": " + diverged_ + "; reset the env");
 }
 
 void FetchEnv::StaleKinematics::before_substep(double) {

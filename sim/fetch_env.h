@@ -37,6 +37,12 @@ struct ResetOverrides {
 // One Fetch task in its own world.
 class FetchEnv : public rl::GoalEnv {
  public:
+  // Bounds of a sound physics state (step): about ten times the fastest motion seen under
+  // random and scripted actions (joints 9 rad/s, the object 3.8 m/s and 41 rad/s).
+  static constexpr double kMaxJointSpeed = 100.0;  // rad/s or m/s
+  static constexpr double kMaxObjectSpeed_m_s = 50.0;
+  static constexpr double kMaxObjectAngularSpeed_rad_s = 1000.0;
+
   // Builds the scene and runs the benchmark's setup (200 substeps). Throws on a bad URDF.
   explicit FetchEnv(const FetchTaskConfig& config,
                     const std::string& urdf_path = FetchRobotOptions::default_fetch_urdf_path());
@@ -45,6 +51,11 @@ class FetchEnv : public rl::GoalEnv {
   // ------------------------------------------------------------------ rl::GoalEnv
   const rl::GoalEnvSpec& spec() const override { return spec_; }
   const rl::GoalObservation& reset(std::optional<std::uint64_t> seed = std::nullopt) override;
+  // One env step. Throws std::invalid_argument (one line) for a wrong size or a non-finite
+  // action, and std::runtime_error naming the body when the physics state after the step is
+  // not finite or moves faster than kMaxJointSpeed / kMaxObjectSpeed_m_s /
+  // kMaxObjectAngularSpeed_rad_s (a diverged simulation): no observation of it is returned, and
+  // every step throws until the next reset, which makes the env usable again.
   const rl::StepResult& step(const Eigen::Ref<const Eigen::VectorXd>& action) override;
   void compute_reward(const Eigen::Ref<const Eigen::MatrixXd>& achieved,
                       const Eigen::Ref<const Eigen::MatrixXd>& desired,
@@ -76,6 +87,8 @@ class FetchEnv : public rl::GoalEnv {
   const FetchRobot& robot() const { return *robot_; }
   FetchRobot& robot() { return *robot_; }
   PhysicsWorld& world() { return *world_; }
+  // The object's body in world() (tasks with an object only).
+  BodyHandle object_body() const { return object_; }
   // The current observation (also what reset() and step() return).
   const rl::GoalObservation& observation() const { return result_.observation; }
   // The result of the last step, or after a reset the reset state's (reward and success of the
@@ -94,6 +107,9 @@ class FetchEnv : public rl::GoalEnv {
   // ends at p_WGrip_xy, with the object parked at rest in its setup pose meanwhile.
   void start_gripper_at(const Eigen::Vector2d& p_WGrip_xy);
   void fill_observation();
+  // Throws std::runtime_error naming the first joint or the object whose state is not finite
+  // or past its bound (see step), and marks the env diverged until the next reset.
+  void check_physics_state();
 
   FetchTaskConfig config_;
   rl::GoalEnvSpec spec_;
@@ -130,6 +146,7 @@ class FetchEnv : public rl::GoalEnv {
   double height_offset_ = 0.0;
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
   int elapsed_steps_ = 0;
+  std::string diverged_;  // why the last step failed check_physics_state (empty: it did not)
   rl::StepResult result_;
 };
 

@@ -58,6 +58,11 @@ void RobotModel::set_multibody(btMultiBody* multibody) {
   scratch_m_.resize(multibody_->getNumLinks() + 1);
 }
 
+void RobotModel::set_base_transform(const btTransform& X_WBase) {
+  base_transform_ = X_WBase;
+  multibody_->setBaseWorldTransform(X_WBase);
+}
+
 void RobotModel::add_collider(btMultiBodyLinkCollider* collider, int bullet_link) {
   colliders_.push_back(collider);
   collider_by_link_[bullet_link] = collider;
@@ -139,6 +144,11 @@ JointState RobotModel::joint_state() const {
 void RobotModel::set_joint_state(const JointState& state) {
   if (state.positions.size() != joints_.size() || state.velocities.size() != joints_.size())
     throw std::invalid_argument("robot '" + name_ + "': joint state has the wrong size");
+  // The fixed base back where it was built, at rest: a diverged solve can leave NaN there too
+  // (a NaN impulse times the fixed base's zero Jacobian entries).
+  multibody_->setBaseWorldTransform(base_transform_);
+  multibody_->setBaseVel(btVector3(0, 0, 0));
+  multibody_->setBaseOmega(btVector3(0, 0, 0));
   for (int j = 0; j < static_cast<int>(joints_.size()); ++j) {
     set_joint_position(j, state.positions[j]);
     set_joint_velocity(j, state.velocities[j]);

@@ -5,6 +5,7 @@
 #include <LinearMath/btAlignedObjectArray.h>
 #include <LinearMath/btMatrix3x3.h>
 #include <LinearMath/btQuaternion.h>
+#include <LinearMath/btTransform.h>
 #include <LinearMath/btVector3.h>
 
 #include <Eigen/Core>
@@ -146,6 +147,8 @@ class RobotModel : public PhysicsWorld::SubstepListener {
 
   // ------------------------------------------------------------------ building (load_urdf)
   void set_multibody(btMultiBody* multibody);  // takes ownership; adds it to the world
+  // Places the fixed base (set_joint_state puts it back there).
+  void set_base_transform(const btTransform& X_WBase);
   void add_collider(btMultiBodyLinkCollider* collider, int bullet_link);  // takes ownership
   void add_constraint(btMultiBodyConstraint* constraint);  // takes ownership; adds to the world
   void add_joint(JointInfo joint);
@@ -160,6 +163,7 @@ class RobotModel : public PhysicsWorld::SubstepListener {
   PhysicsWorld& world_;
   std::string name_;
   btMultiBody* multibody_ = nullptr;
+  btTransform base_transform_;                       // the fixed base's pose (set_base_transform)
   std::vector<btMultiBodyLinkCollider*> colliders_;  // owned
   std::map<int, btMultiBodyLinkCollider*> collider_by_link_;
   std::vector<btMultiBodyConstraint*> constraints_;  // owned (joint limits)

@@ -466,6 +466,7 @@ btMultiBody* Loader::build_multibody(RobotModel& model) {
   multibody->setMaxCoordinateVelocity(1e3);
   multibody->setCanSleep(false);
   model.set_multibody(multibody);
+  model.set_base_transform(to_bullet(X_WI));  // remembered: set_joint_state restores it
   return multibody;
 }
 

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -975,6 +976,100 @@ TEST(FetchEnvSetup, ObjectEndsTheSetupInMujocosState) {
     const Eigen::Vector3d w_WO = o.segment<3>(17) / 0.04;
     EXPECT_LT((v_WO - c.v_WO).norm(), 2e-5) << v_WO.transpose();
     EXPECT_LT((w_WO - c.q_WO.normalized() * c.w_O).norm(), 0.01) << w_WO.transpose();
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Faults: bad actions and a diverged simulation
+// ---------------------------------------------------------------------------------------------
+
+// A message on one line that contains `part`.
+void expect_one_line(const std::exception& e, const std::string& part) {
+  const std::string message = e.what();
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_NE(message.find(part), std::string::npos) << message;
+}
+
+// A non-finite action is refused before anything moves.
+TEST(FetchEnvFaults, NonFiniteActionThrowsOneLineAndChangesNothing) {
+  std::unique_ptr<FetchEnv> env = make_fetch_env("FetchPush");
+  env->reset(std::uint64_t{0});
+  const Eigen::VectorXd before = env->observation().observation;
+  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+    try {
+      env->step(Eigen::Vector4d(0.1, bad, 0.0, 0.0));
+      ADD_FAILURE() << "no exception for " << bad;
+    } catch (const std::invalid_argument& e) {
+      expect_one_line(e, "FetchPush: action (0.1, ");
+      expect_one_line(e, "non-finite");
+    }
+  }
+  EXPECT_EQ(env->elapsed_steps(), 0);
+  EXPECT_TRUE(bit_equal(env->robot().p_WGrip(), before.head<3>()));
+}
+
+// A physics state that turns non-finite or explodes is an error naming the body, not an
+// observation; the env refuses to step on until a reset, after which its episodes are a fresh
+// env's, bit for bit (no trace of the bad state is left in the solver's warm starts).
+TEST(FetchEnvFaults, DivergedStateIsReportedNamingTheBodyAndAResetRecovers) {
+  struct Fault {
+    std::string what;        // what the error names
+    bool fresh_after_reset;  // the next episode is a fresh env's, bit for bit
+    std::function<void(FetchEnv&)> inject;
+  };
+  const std::vector<Fault> faults = {
+      {"object0", true,
+       [](FetchEnv& env) {
+         env.world().set_body_velocity(env.object_body(), Eigen::Vector3d(0, 2e3, 0),
+                                       Eigen::Vector3d::Zero());
+       }},
+      {"object0", true,
+       [](FetchEnv& env) {
+         env.world().set_body_velocity(env.object_body(), Eigen::Vector3d::Zero(),
+                                       Eigen::Vector3d(0, 0, 5e3));
+       }},
+      // A NaN joint velocity spreads to every joint within the step: the first one is named.
+      // After the reset the episode runs, but not bit for bit as a fresh env's.
+      {"joint base_slide_x at -nan", false, [](FetchEnv& env) {
+         RobotModel& model = env.robot().model();
+         model.set_joint_velocity(model.joint_index("elbow_flex_joint"), std::nan(""));
+       }}};
+  std::mt19937_64 rng(3);
+  std::vector<Eigen::Vector4d> actions;
+  for (int t = 0; t < 20; ++t) actions.push_back(random_action(rng));
+  const auto episode = [&](FetchEnv& env) {
+    std::vector<Eigen::VectorXd> observations{env.reset(std::uint64_t{8}).observation};
+    for (const Eigen::Vector4d& a : actions)
+      observations.push_back(env.step(a).observation.observation);
+    return observations;
+  };
+  std::unique_ptr<FetchEnv> fresh = make_fetch_env("FetchPush");
+  const std::vector<Eigen::VectorXd> expected = episode(*fresh);
+  for (const Fault& fault : faults) {
+    SCOPED_TRACE(fault.what);
+    std::unique_ptr<FetchEnv> env = make_fetch_env("FetchPush");
+    env->reset(std::uint64_t{1});
+    env->step(Eigen::Vector4d(0.2, 0, 0, 0));
+    fault.inject(*env);
+    try {
+      env->step(Eigen::Vector4d::Zero());
+      ADD_FAILURE() << "no exception";
+    } catch (const std::runtime_error& e) {
+      expect_one_line(e, "FetchPush: the simulation diverged at step 2: " + fault.what);
+    }
+    try {
+      env->step(Eigen::Vector4d::Zero());
+      ADD_FAILURE() << "stepped on after the divergence";
+    } catch (const std::runtime_error& e) {
+      expect_one_line(e, "reset the env first");
+    }
+    const std::vector<Eigen::VectorXd> after = episode(*env);
+    for (std::size_t t = 0; t < after.size(); ++t) {
+      ASSERT_TRUE(after[t].allFinite()) << "step " << t;
+      if (fault.fresh_after_reset) {
+        EXPECT_TRUE(bit_equal(after[t], expected[t])) << "step " << t;
+      }
+    }
   }
 }
 
