@@ -133,7 +133,10 @@ int Trainer::run_episodes(bool explore, int episodes_per_worker, std::uint64_t s
     });
     for (int t = 0; t < steps; ++t) {
       normalize_current_observations();
+      check_finite_columns(act_raw_observations_, "observation", t);
+      check_finite_columns(act_raw_goals_, "desired goal", t);
       learner_->act(act_states_, act_actions_);
+      check_finite_columns(act_actions_, "action", t);
       for_each_worker([&](int k) {
         Eigen::VectorXd& action = worker_actions_[k];
         action = act_actions_.col(k).cast<double>();
@@ -148,6 +151,47 @@ int Trainer::run_episodes(bool explore, int episodes_per_worker, std::uint64_t s
   int total = 0;
   for (int s : successes) total += s;
   return total;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The non-finite guard
+// ---------------------------------------------------------------------------------------------
+
+std::string Trainer::where() const {
+  const std::int64_t per_epoch = settings_.cycles_per_epoch;
+  const std::int64_t cycle = cycles_done_ - (evaluating_ ? 1 : 0);
+  return "epoch " + std::to_string(cycle / per_epoch) + ", cycle " +
+         std::to_string(cycle % per_epoch) + (evaluating_ ? " (evaluation)" : "");
+}
+
+void Trainer::check_finite_columns(const Matrix& values, const char* what, int step) const {
+  if (values.allFinite()) return;
+  for (int k = 0; k < int(values.cols()); ++k)
+    if (!values.col(k).allFinite())
+      throw NonFiniteError(where() + ", step " + std::to_string(step) + ": " + what +
+                           " of worker " + std::to_string(workers_[k]->global_index()) +
+                           " is not finite");
+}
+
+void Trainer::check_finite_losses(const UpdateReport& update, int u) const {
+  const std::pair<const char*, double> losses[] = {{"critic loss", update.losses.critic},
+                                                   {"actor loss", update.losses.actor},
+                                                   {"RND loss", update.rnd_loss}};
+  for (const auto& [name, value] : losses)
+    if (!std::isfinite(value))
+      throw NonFiniteError(where() + ", update " + std::to_string(u) + ": " + name + " is " +
+                           std::to_string(value));
+}
+
+void Trainer::check_finite_parameters() const {
+  const std::pair<const char*, const Mlp*> networks[] = {
+      {"actor", &learner_->actor()},
+      {"critic", &learner_->critic()},
+      {"target actor", &learner_->target_actor()},
+      {"target critic", &learner_->target_critic()}};
+  for (const auto& [name, network] : networks)
+    if (!network->parameters().allFinite())
+      throw NonFiniteError(where() + ": " + name + " parameters are not finite");
 }
 
 double Trainer::evaluate() {
@@ -223,6 +267,7 @@ CycleReport Trainer::run_cycle() {
   double rnd_loss_sum = 0.0, weight_sum = 0.0, weight_max = 0.0;
   for (int u = 0; u < settings_.updates_per_cycle; ++u) {
     const UpdateReport update = run_update();
+    check_finite_losses(update, u);
     report.actor_loss += update.losses.actor;
     report.critic_loss += update.losses.critic;
     rnd_loss_sum += update.rnd_loss;
@@ -230,6 +275,7 @@ CycleReport Trainer::run_cycle() {
     weight_max = std::max(weight_max, update.weight_max);
   }
   learner_->update_targets();
+  check_finite_parameters();
   time_update_s_ += seconds_since(update_start);
   ++cycles_done_;
 
@@ -243,7 +289,14 @@ CycleReport Trainer::run_cycle() {
   // Evaluation: after every epoch, and after every cycle of the first epochs if asked.
   if (report.end_of_epoch || report.epoch < settings_.evaluate_every_cycle_epochs) {
     report.evaluated = true;
-    report.success_rate = evaluate();
+    evaluating_ = true;
+    try {
+      report.success_rate = evaluate();
+    } catch (...) {
+      evaluating_ = false;
+      throw;
+    }
+    evaluating_ = false;
   }
   time_total_s_ += seconds_since(cycle_start);
   const std::int64_t processes = reducer_->size();

@@ -120,6 +120,27 @@ TEST_F(TrainCommandTest, ARunWritesItsFolder) {
   EXPECT_EQ(cycles_of(run_folder() / "progress.csv"), first_cycles(6));
 }
 
+// A diverging learner (critic_lr 1e8: the losses overflow within the first cycle) stops the run
+// with one line naming the epoch, cycle, update and the loss, exit status 1: no finished
+// marker, no checkpoint of the bad state and no progress row of the bad cycle. Run again, it
+// stops at the same update with the same line (the run is deterministic).
+TEST_F(TrainCommandTest, DivergingRunStopsWithOneLineAndWritesNothingBad) {
+  const std::string config = tiny_config(2);
+  auto result = run({"train", config, "critic_lr=1e8", "actor_lr=1e8", "--quiet"});
+  EXPECT_EQ(result.exit_code, 1);
+  const std::string prefix = "nsr train: error: epoch 0, cycle 0, update ";
+  EXPECT_EQ(result.err.rfind(prefix, 0), 0u) << result.err;
+  EXPECT_NE(result.err.find(" loss is "), std::string::npos) << result.err;
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+  EXPECT_FALSE(fs::exists(run_folder() / "finished"));
+  EXPECT_FALSE(fs::exists(run_folder() / "checkpoint.ckpt"));
+  EXPECT_TRUE(cycles_of(run_folder() / "progress.csv").empty());
+  fs::remove_all(run_folder());
+  const auto again = run({"train", config, "critic_lr=1e8", "actor_lr=1e8", "--quiet"});
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_EQ(again.err, result.err);
+}
+
 TEST_F(TrainCommandTest, ConfigErrorsNameFileAndLine) {
   const std::string bad = write("bad.yaml", "task: FetchReach\nepoch: 3\n");
   auto result = run({"train", bad});

@@ -348,5 +348,37 @@ TEST(TrainerSettingsTest, NsrReferenceSettings) {
   EXPECT_EQ(nsr_reference_settings("FetchReachDense").evaluate_every_cycle_epochs, 1);
 }
 
+// The point task, but its observation turns NaN at one step of the first episode: the guard stops
+// the cycle there, naming the step and the worker, before the policy acts on it.
+class NanAtStepEnv : public PointGoalEnv {
+ public:
+  explicit NanAtStepEnv(int nan_step) : nan_step_(nan_step) {}
+  const StepResult& step(const Eigen::Ref<const Eigen::VectorXd>& action) override {
+    StepResult& result = const_cast<StepResult&>(PointGoalEnv::step(action));
+    if (++steps_ == nan_step_) result.observation.observation[1] = std::nan("");
+    return result;
+  }
+
+ private:
+  int nan_step_;
+  int steps_ = 0;
+};
+
+TEST(TrainerNonFiniteGuard, NonFiniteObservationStopsTheCycleNamingStepAndWorker) {
+  TrainerSettings settings = small_settings();
+  settings.workers = 2;
+  Trainer trainer(settings, [](int worker) -> std::unique_ptr<GoalEnv> {
+    if (worker == 1) return std::make_unique<NanAtStepEnv>(7);
+    return std::make_unique<PointGoalEnv>();
+  });
+  try {
+    trainer.run_cycle();
+    ADD_FAILURE() << "no NonFiniteError";
+  } catch (const NonFiniteError& e) {
+    EXPECT_STREQ(e.what(), "epoch 0, cycle 0, step 7: observation of worker 1 is not finite");
+  }
+  EXPECT_EQ(trainer.cycles_done(), 0);
+}
+
 }  // namespace
 }  // namespace nsr::rl
