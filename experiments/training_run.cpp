@@ -32,6 +32,8 @@ TrainingRun::TrainingRun(const ExperimentConfig& config, const RunFolder& folder
   if (resume) {
     rl::read_checkpoint(folder_.checkpoint_file(rank_).string(), *trainer_);
     resumed_ = true;
+    // A finished run extended by more epochs is no longer finished (until it is again).
+    if (rank_ == 0 && !trainer_->finished()) std::filesystem::remove(folder_.finished_marker());
   } else if (rank_ == 0) {
     folder_.create(config_, read_git_state(NSR_DATA_DIR), processes_,
                    sim::default_simulator_fingerprint());

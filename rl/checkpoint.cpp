@@ -163,12 +163,21 @@ std::string field_value(const std::vector<std::pair<std::string, std::string>>& 
 }
 
 // "written for a=1, b=2; this run has a=3, b=4", over the fields that differ ("" if none).
+// Fields a resume may change: the learning rates are no part of the saved state (Adam keeps
+// its moments and step count, the rate comes from the settings), so a run that diverged can
+// continue from its last good checkpoint with smaller ones (its config.yaml records them).
+bool may_change_on_resume(const std::string& key) {
+  return key == "ddpg.actor_learning_rate" || key == "ddpg.critic_learning_rate" ||
+         key == "rnd.learning_rate";
+}
+
 std::string fingerprint_difference(std::string_view written, std::string_view current) {
   const auto written_fields = fingerprint_fields(written);
   const auto current_fields = fingerprint_fields(current);
   std::vector<std::string> keys;
   for (const auto& [key, value] : current_fields)
-    if (field_value(written_fields, key) != value) keys.push_back(key);
+    if (field_value(written_fields, key) != value && !may_change_on_resume(key))
+      keys.push_back(key);
   for (const auto& [key, value] : written_fields)
     if (field_value(current_fields, key) == "(absent)") keys.push_back(key);
   if (keys.empty()) return "";

@@ -64,7 +64,8 @@ void write_checkpoint(const std::string& path, const Trainer& trainer, bool with
 // Restores the trainer's state from `path`. Throws std::runtime_error with a one-line message
 // naming the file when it is missing or unreadable, not a checkpoint (bad magic), of another
 // format version, truncated, corrupted (checksum mismatch, trailing bytes), written for another
-// run (the fingerprint fields that differ), or when Trainer::load rejects the record. The
+// run (the fingerprint fields that differ; the learning rates may differ: a resume may change
+// them, e.g. to continue a diverged run), or when Trainer::load rejects the record. The
 // trainer is unchanged after any error: the whole file is read and verified before the state
 // is loaded, and a failing load is rolled back from a snapshot taken just before (which costs
 // a copy of the trainer's current buffers; nothing for a freshly built trainer).

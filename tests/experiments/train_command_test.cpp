@@ -11,6 +11,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -139,6 +140,38 @@ TEST_F(TrainCommandTest, DivergingRunStopsWithOneLineAndWritesNothingBad) {
   const auto again = run({"train", config, "critic_lr=1e8", "actor_lr=1e8", "--quiet"});
   EXPECT_EQ(again.exit_code, 1);
   EXPECT_EQ(again.err, result.err);
+}
+
+// A run that diverges after a good checkpoint (here: a finished run extended by an epoch with
+// learning rates of 1e8) stops without touching the checkpoint or the progress rows before it
+// and without a finished marker; resumed as it is, it stops at the same cycle with the same
+// line; resumed with smaller learning rates, it continues from the last good checkpoint.
+TEST_F(TrainCommandTest, DivergedRunResumesWithSmallerLearningRates) {
+  ASSERT_EQ(run({"train", tiny_config(1), "--quiet"}).exit_code, 0);
+  const fs::path checkpoint = run_folder() / "checkpoint.ckpt";
+  const auto bytes = [](const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string good = bytes(checkpoint);
+  const auto diverged = run({"train", "--resume", run_folder().string(), "epochs=2",
+                             "critic_lr=1e8", "actor_lr=1e8", "--quiet"});
+  EXPECT_EQ(diverged.exit_code, 1);
+  EXPECT_EQ(diverged.err.rfind("nsr train: error: epoch 1, cycle 0, update ", 0), 0u)
+      << diverged.err;
+  EXPECT_EQ(std::count(diverged.err.begin(), diverged.err.end(), '\n'), 1) << diverged.err;
+  EXPECT_EQ(bytes(checkpoint), good);
+  EXPECT_EQ(cycles_of(run_folder() / "progress.csv"), first_cycles(2));
+  EXPECT_FALSE(fs::exists(run_folder() / "finished"));
+  const auto again = run({"train", "--resume", run_folder().string(), "--quiet"});
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_EQ(again.err, diverged.err);
+  EXPECT_EQ(bytes(checkpoint), good);
+  const auto smaller = run(
+      {"train", "--resume", run_folder().string(), "critic_lr=0.001", "actor_lr=0.001", "--quiet"});
+  EXPECT_EQ(smaller.exit_code, 0) << smaller.err;
+  EXPECT_EQ(cycles_of(run_folder() / "progress.csv"), first_cycles(4));
+  EXPECT_TRUE(fs::exists(run_folder() / "finished"));
 }
 
 TEST_F(TrainCommandTest, ConfigErrorsNameFileAndLine) {
