@@ -12,6 +12,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -122,6 +123,34 @@ void BM_TrainingStep(benchmark::State& state) {
   state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
 }
 
+// The non-finite guard's work in one cycle of the paper's protocol (Trainer::run_cycle): 8
+// workers x 2 rollouts of 50 steps, each step's observations (25), goals (3) and actions (4) of
+// all workers checked; 40 updates' three losses; the four networks' parameters (hidden 256)
+// once. Compare with a cycle's time (40 BM_TrainingStep/batch:256 plus 800 env steps).
+void BM_NonFiniteGuardPerCycle(benchmark::State& state) {
+  constexpr int kWorkers = 8, kRolloutSteps = 2 * 50, kUpdates = 40;
+  Random random(1);
+  DdpgLearner learner(kObservationSize, kGoalSize, kActionSize, 256, 1, random, {}, nullptr);
+  Matrix observations = Matrix::Random(kObservationSize, kWorkers);
+  Matrix goals = Matrix::Random(kGoalSize, kWorkers);
+  Matrix actions = Matrix::Random(kActionSize, kWorkers);
+  const double losses[3] = {0.5, -0.1, 0.01};
+  const Mlp* networks[4] = {&learner.actor(), &learner.critic(), &learner.target_actor(),
+                            &learner.target_critic()};
+  for (auto _ : state) {
+    bool finite = true;
+    for (int t = 0; t < kRolloutSteps; ++t)
+      finite &= observations.allFinite() && goals.allFinite() && actions.allFinite();
+    for (int u = 0; u < kUpdates; ++u)
+      for (double loss : losses) {
+        benchmark::DoNotOptimize(loss);
+        finite &= std::isfinite(loss);
+      }
+    for (const Mlp* network : networks) finite &= network->parameters().allFinite();
+    benchmark::DoNotOptimize(finite);
+  }
+}
+
 // Batch x threads.
 void update_arguments(benchmark::internal::Benchmark* b) {
   for (int batch : {256, 2048})
@@ -135,5 +164,6 @@ BENCHMARK_CAPTURE(BM_Update, none, WeightingMode::kNone)->Apply(update_arguments
 BENCHMARK_CAPTURE(BM_Update, nsr, WeightingMode::kNsr)->Apply(update_arguments);
 BENCHMARK_CAPTURE(BM_Update, counts, WeightingMode::kCounts)->Apply(update_arguments);
 BENCHMARK(BM_TrainingStep)->Apply(update_arguments);
+BENCHMARK(BM_NonFiniteGuardPerCycle)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
