@@ -8,7 +8,22 @@
 # ---------------------------------------------------------------------------------------------
 file(GLOB NSR_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 list(REMOVE_ITEM NSR_EXPERIMENTS_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp")
-add_library(nsr_experiments STATIC ${NSR_EXPERIMENTS_SOURCES})
+# The commit the build is made from (build_info.h), rewritten at every build when it changed.
+set(NSR_BUILD_COMMIT_SOURCE "${CMAKE_CURRENT_BINARY_DIR}/generated/build_commit.cpp")
+add_custom_target(nsr_build_commit
+  COMMAND "${CMAKE_COMMAND}" -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${NSR_BUILD_COMMIT_SOURCE}
+          -P "${PROJECT_SOURCE_DIR}/cmake/write_build_commit.cmake"
+  BYPRODUCTS "${NSR_BUILD_COMMIT_SOURCE}"
+  COMMENT "Recording the git commit of the build"
+  VERBATIM)
+add_library(nsr_experiments STATIC ${NSR_EXPERIMENTS_SOURCES} "${NSR_BUILD_COMMIT_SOURCE}")
+add_dependencies(nsr_experiments nsr_build_commit)
+set(NSR_BUILD_TYPE_TEXT "${CMAKE_BUILD_TYPE}")
+if(NSR_BUILD_TYPE_TEXT STREQUAL "")
+  set(NSR_BUILD_TYPE_TEXT "no build type")
+endif()
+set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/build_info.cpp" PROPERTIES
+  COMPILE_DEFINITIONS "NSR_VERSION=\"${PROJECT_VERSION}\";NSR_BUILD_TYPE=\"${NSR_BUILD_TYPE_TEXT}\";$<$<BOOL:${NSR_NATIVE_ARCH}>:NSR_NATIVE_BUILD>")
 target_include_directories(nsr_experiments PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_features(nsr_experiments PUBLIC cxx_std_20)
 target_compile_definitions(nsr_experiments PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")

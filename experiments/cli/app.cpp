@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "experiments/build_info.h"
 #include "experiments/cli/arguments.h"
 #include "experiments/cli/campaign_command.h"
 #include "experiments/cli/demo_command.h"
@@ -112,6 +113,15 @@ int run_nsr_unguarded(int argc, char** argv, std::ostream& out, std::ostream& er
   CLI::App* const plot = add_plot_command(app, plot_args);
   CampaignArguments campaign_args;
   CLI::App* const campaign = add_campaign_command(app, campaign_args);
+
+  app.add_flag("--version")
+      ->description(
+          "print the version, the commit it was built from, the build type and the instruction "
+          "set");
+  if (argc == 2 && std::string_view(argv[1]) == "--version") {
+    out << experiments::build_description() << '\n';
+    return 0;
+  }
 
   // No command at all: the help, as a usage error.
   if (argc <= 1) {

@@ -70,6 +70,24 @@ TEST(CliTest, CommandHelpExitsZeroAndListsOptions) {
   EXPECT_NE(demo.out.find("--steps-per-leg"), std::string::npos) << demo.out;
 }
 
+// nsr --version: one line with the version, the commit fixed at build time (12 hex digits, or
+// "unknown" outside a git checkout; "(dirty)" when tracked files differed), the build type and
+// the instruction set.
+TEST(CliTest, VersionNamesCommitBuildTypeAndInstructionSet) {
+  const RunResult result = run({"--version"});
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_TRUE(result.err.empty()) << result.err;
+  const std::string& text = result.out;
+  ASSERT_EQ(text.rfind("nsr-bullet 0.1.0, commit ", 0), 0u) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+  const std::string commit = text.substr(25, text.find_first_of(" ,", 25) - 25);
+  EXPECT_TRUE(
+      commit == "unknown" ||
+      (commit.size() == 12 && commit.find_first_not_of("0123456789abcdef") == std::string::npos))
+      << text;
+  EXPECT_NE(text.find(", x86-64"), std::string::npos) << text;  // after the build type
+}
+
 TEST(CliTest, NoCommandPrintsHelpAndFails) {
   const RunResult result = run({});
   EXPECT_NE(result.exit_code, 0);
