@@ -133,10 +133,10 @@ int Trainer::run_episodes(bool explore, int episodes_per_worker, std::uint64_t s
     });
     for (int t = 0; t < steps; ++t) {
       normalize_current_observations();
-      check_finite_columns(act_raw_observations_, "observation", t);
-      check_finite_columns(act_raw_goals_, "desired goal", t);
+      check_finite_columns(act_raw_observations_, "observation", t, !explore);
+      check_finite_columns(act_raw_goals_, "desired goal", t, !explore);
       learner_->act(act_states_, act_actions_);
-      check_finite_columns(act_actions_, "action", t);
+      check_finite_columns(act_actions_, "action", t, !explore);
       for_each_worker([&](int k) {
         Eigen::VectorXd& action = worker_actions_[k];
         action = act_actions_.col(k).cast<double>();
@@ -157,18 +157,20 @@ int Trainer::run_episodes(bool explore, int episodes_per_worker, std::uint64_t s
 // The non-finite guard
 // ---------------------------------------------------------------------------------------------
 
-std::string Trainer::where() const {
+std::string Trainer::where(bool evaluation) const {
+  // run_cycle evaluates after counting the cycle.
   const std::int64_t per_epoch = settings_.cycles_per_epoch;
-  const std::int64_t cycle = cycles_done_ - (evaluating_ ? 1 : 0);
+  const std::int64_t cycle = std::max<std::int64_t>(0, cycles_done_ - (evaluation ? 1 : 0));
   return "epoch " + std::to_string(cycle / per_epoch) + ", cycle " +
-         std::to_string(cycle % per_epoch) + (evaluating_ ? " (evaluation)" : "");
+         std::to_string(cycle % per_epoch) + (evaluation ? " (evaluation)" : "");
 }
 
-void Trainer::check_finite_columns(const Matrix& values, const char* what, int step) const {
+void Trainer::check_finite_columns(const Matrix& values, const char* what, int step,
+                                   bool evaluation) const {
   if (values.allFinite()) return;
   for (int k = 0; k < int(values.cols()); ++k)
     if (!values.col(k).allFinite())
-      throw NonFiniteError(where() + ", step " + std::to_string(step) + ": " + what +
+      throw NonFiniteError(where(evaluation) + ", step " + std::to_string(step) + ": " + what +
                            " of worker " + std::to_string(workers_[k]->global_index()) +
                            " is not finite");
 }
@@ -179,7 +181,7 @@ void Trainer::check_finite_losses(const UpdateReport& update, int u) const {
                                                    {"RND loss", update.rnd_loss}};
   for (const auto& [name, value] : losses)
     if (!std::isfinite(value))
-      throw NonFiniteError(where() + ", update " + std::to_string(u) + ": " + name + " is " +
+      throw NonFiniteError(where(false) + ", update " + std::to_string(u) + ": " + name + " is " +
                            std::to_string(value));
 }
 
@@ -191,7 +193,7 @@ void Trainer::check_finite_parameters() const {
       {"target critic", &learner_->target_critic()}};
   for (const auto& [name, network] : networks)
     if (!network->parameters().allFinite())
-      throw NonFiniteError(where() + ": " + name + " parameters are not finite");
+      throw NonFiniteError(where(false) + ": " + name + " parameters are not finite");
 }
 
 double Trainer::evaluate() {
@@ -289,14 +291,7 @@ CycleReport Trainer::run_cycle() {
   // Evaluation: after every epoch, and after every cycle of the first epochs if asked.
   if (report.end_of_epoch || report.epoch < settings_.evaluate_every_cycle_epochs) {
     report.evaluated = true;
-    evaluating_ = true;
-    try {
-      report.success_rate = evaluate();
-    } catch (...) {
-      evaluating_ = false;
-      throw;
-    }
-    evaluating_ = false;
+    report.success_rate = evaluate();
   }
   time_total_s_ += seconds_since(cycle_start);
   const std::int64_t processes = reducer_->size();

@@ -115,12 +115,14 @@ class Trainer {
   void update_normalizers();
 
   // ------------------------------------------------------------------ the non-finite guard
-  // Each throws NonFiniteError naming where the run is (where()) and what is not finite:
+  // Each throws NonFiniteError naming where the run is (where) and what is not finite:
   // a column of `values` (worker k's observation, goal or action at `step`), a loss of update
   // `u`, or the learner's parameters (checked once per cycle). The run stops before the
   // cycle's report, so nothing of it is logged or checkpointed.
-  std::string where() const;  // "epoch 3, cycle 7" (" (evaluation)" while evaluating)
-  void check_finite_columns(const Matrix& values, const char* what, int step) const;
+  // "epoch 3, cycle 7", or "epoch 3, cycle 7 (evaluation)" for the evaluation after cycle 7.
+  std::string where(bool evaluation) const;
+  void check_finite_columns(const Matrix& values, const char* what, int step,
+                            bool evaluation) const;
   void check_finite_losses(const UpdateReport& update, int u) const;
   void check_finite_parameters() const;
 
@@ -139,7 +141,6 @@ class Trainer {
   std::vector<int> episode_successes_;                    // of the last run_episodes, per worker
   Normalizer::LocalStatistics normalizer_statistics_[2];  // reduction buffers (obs, goal)
   std::int64_t cycles_done_ = 0;
-  bool evaluating_ = false;  // within run_cycle's evaluation (after cycles_done_ counted it)
   std::int64_t env_steps_ = 0, episodes_ = 0, updates_ = 0;  // this process's
   double time_total_s_ = 0.0, time_env_s_ = 0.0, time_update_s_ = 0.0;
 };

@@ -265,9 +265,11 @@ const rl::StepResult& FetchEnv::step(const Eigen::Ref<const Eigen::VectorXd>& ac
     throw std::invalid_argument(spec_.id + ": action has " + std::to_string(action.size()) +
                                 " components, expected " + std::to_string(spec_.action_size));
   if (!action.allFinite()) {
+    int k = 0;
+    while (std::isfinite(action(k))) ++k;
     std::ostringstream text;
     text << spec_.id << ": action (" << action.transpose().format(kOneLine)
-         << ") has a non-finite value";
+         << ") has a non-finite value (component " << k << ")";
     throw std::invalid_argument(text.str());
   }
   if (!diverged_.empty())
@@ -291,29 +293,36 @@ const rl::StepResult& FetchEnv::step(const Eigen::Ref<const Eigen::VectorXd>& ac
 }
 
 void FetchEnv::check_physics_state() {
-  std::ostringstream what;
+  // Plain comparisons every step (written so that NaN fails them: !(x <= bound)); the message
+  // is built only when one fails.
+  auto fail = [&](const auto& describe) {
+    std::ostringstream what;
+    describe(what);
+    diverged_ = what.str();
+    throw std::runtime_error(spec_.id + ": the simulation diverged at step " +
+                             std::to_string(elapsed_steps_) + ": " + diverged_ + "; reset the env");
+  };
   // The object first: a fault there reaches the robot within the same step.
   if (config_.has_object) {
     const Eigen::Vector3d p = world_->body_pose(object_).translation();
     const double v = world_->body_linear_velocity(object_).norm();
     const double w = world_->body_angular_velocity(object_).norm();
-    if (!p.allFinite() || !std::isfinite(v) || !std::isfinite(w) || v > kMaxObjectSpeed_m_s ||
-        w > kMaxObjectAngularSpeed_rad_s)
-      what << "object0 at (" << p.transpose().format(kOneLine) << ") moving at " << v << " m/s, "
-           << w << " rad/s (bounds " << kMaxObjectSpeed_m_s << " m/s, "
-           << kMaxObjectAngularSpeed_rad_s << " rad/s)";
+    if (!p.allFinite() || !(v <= kMaxObjectSpeed_m_s) || !(w <= kMaxObjectAngularSpeed_rad_s))
+      fail([&](std::ostream& what) {
+        what << "object0 at (" << p.transpose().format(kOneLine) << ") moving at " << v << " m/s, "
+             << w << " rad/s (bounds " << kMaxObjectSpeed_m_s << " m/s, "
+             << kMaxObjectAngularSpeed_rad_s << " rad/s)";
+      });
   }
   const RobotModel& model = robot_->model();
-  for (int j = 0; j < static_cast<int>(model.joints().size()) && what.tellp() == 0; ++j) {
+  for (int j = 0; j < static_cast<int>(model.joints().size()); ++j) {
     const double q = model.joint_position(j), qdot = model.joint_velocity(j);
-    if (!std::isfinite(q) || !std::isfinite(qdot) || std::abs(qdot) > kMaxJointSpeed)
-      what << "joint " << model.joints()[j].name << " at " << q << " moving at " << qdot
-           << " (bound " << kMaxJointSpeed << ")";
+    if (!std::isfinite(q) || !(std::abs(qdot) <= kMaxJointSpeed))
+      fail([&](std::ostream& what) {
+        what << "joint " << model.joints()[j].name << " at " << q << " moving at " << qdot
+             << " (bound " << kMaxJointSpeed << ")";
+      });
   }
-  if (what.tellp() == 0) return;
-  diverged_ = what.str();
-  throw std::runtime_error(spec_.id + ": the simulation diverged at step " +
-                           std::to_string(elapsed_steps_) + ": " + diverged_ + "; reset the env");
 }
 
 void FetchEnv::StaleKinematics::before_substep(double) {

@@ -1,5 +1,7 @@
 #include "sim/vector_env.h"
 
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -64,17 +66,7 @@ const rl::GoalObservation& VectorEnv::reset_env(int i) {
   return envs_[i]->observation();
 }
 
-void VectorEnv::step(const Eigen::MatrixXd& actions) {
-  const int action_size = spec().action_size;
-  if (actions.rows() != action_size || actions.cols() != num_envs()) {
-    throw std::invalid_argument("VectorEnv::step: actions are " + std::to_string(actions.rows()) +
-                                " x " + std::to_string(actions.cols()) + ", expected " +
-                                std::to_string(action_size) + " x " + std::to_string(num_envs()));
-  }
-  actions_ = &actions;
-  run_job(Job::kStep);
-  actions_ = nullptr;
-}
+void VectorEnv::step(const Eigen::MatrixXd& actions) { step_envs(actions, nullptr); }
 
 void VectorEnv::step(const Eigen::MatrixXd& actions, const std::vector<char>& reset_instead) {
   if (static_cast<int>(reset_instead.size()) != num_envs()) {
@@ -82,14 +74,31 @@ void VectorEnv::step(const Eigen::MatrixXd& actions, const std::vector<char>& re
                                 std::to_string(reset_instead.size()) + " entries, expected " +
                                 std::to_string(num_envs()));
   }
-  reset_instead_ = &reset_instead;
-  try {
-    step(actions);
-  } catch (...) {
-    reset_instead_ = nullptr;
-    throw;
+  step_envs(actions, &reset_instead);
+}
+
+void VectorEnv::step_envs(const Eigen::MatrixXd& actions, const std::vector<char>* reset_instead) {
+  const int action_size = spec().action_size;
+  if (actions.rows() != action_size || actions.cols() != num_envs()) {
+    throw std::invalid_argument("VectorEnv::step: actions are " + std::to_string(actions.rows()) +
+                                " x " + std::to_string(actions.cols()) + ", expected " +
+                                std::to_string(action_size) + " x " + std::to_string(num_envs()));
   }
-  reset_instead_ = nullptr;
+  // Every stepped env's action is checked before any env moves (FetchEnv::step would refuse it
+  // too, but only after the envs before it had stepped).
+  for (int i = 0; i < num_envs(); ++i) {
+    if ((reset_instead && (*reset_instead)[i]) || actions.col(i).allFinite()) continue;
+    int k = 0;
+    while (std::isfinite(actions(k, i))) ++k;
+    std::ostringstream text;
+    text << "VectorEnv::step: action of env " << i << " has a non-finite value (component " << k
+         << " is " << actions(k, i) << ")";
+    throw std::invalid_argument(text.str());
+  }
+  // Read by the workers during the job only.
+  actions_ = &actions;
+  reset_instead_ = reset_instead;
+  run_job(Job::kStep);
 }
 
 FetchEnv& VectorEnv::env(int i) { return *envs_[check_index(i)]; }

@@ -39,7 +39,8 @@ class VectorEnv {
   // reset since the last seeding).
   const rl::GoalObservation& reset_env(int i);
   // Steps every environment: column i of `actions` (action_size x num_envs) is env i's action.
-  // Throws std::invalid_argument on a wrong shape. Allocates nothing.
+  // Throws std::invalid_argument (one line) on a wrong shape or a non-finite action, before any
+  // env moves. Allocates nothing.
   void step(const Eigen::MatrixXd& actions);
   // The same, except that every environment i with reset_instead[i] != 0 is reset (continuing
   // its stream, as reset_env) instead of stepped, its action unused: Gymnasium's next-step
@@ -59,6 +60,8 @@ class VectorEnv {
  private:
   enum class Job { kNone, kReset, kStep };
 
+  // Both step()s: checks the actions, then steps (or resets, where reset_instead says) every env.
+  void step_envs(const Eigen::MatrixXd& actions, const std::vector<char>* reset_instead);
   void run_job(Job job);               // on all threads; returns when every part is done
   void run_part(int thread, Job job);  // the envs of one thread's static partition
   void worker_loop(int thread);

@@ -1,5 +1,6 @@
 #include "python/bindings/array_checks.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -17,20 +18,12 @@ std::string shape_text(const py::array& array) {
   return text.str();
 }
 
-void read_action(const DoubleArray& array, int size, const std::string& what,
-                 Eigen::Ref<Eigen::VectorXd> action) {
+void read_vector(const DoubleArray& array, int size, const std::string& what,
+                 Eigen::Ref<Eigen::VectorXd> vector) {
   if (array.ndim() != 1 || array.shape(0) != size)
     throw std::invalid_argument(what + " has shape " + shape_text(array) + ", expected (" +
                                 std::to_string(size) + ",)");
-  const double* data = array.data();
-  for (int k = 0; k < size; ++k) {
-    if (!std::isfinite(data[k])) {
-      std::ostringstream text;
-      text << what << " has a non-finite value (component " << k << " is " << data[k] << ")";
-      throw std::invalid_argument(text.str());
-    }
-    action[k] = data[k];
-  }
+  std::copy(array.data(), array.data() + size, vector.data());
 }
 
 std::optional<Eigen::VectorXd> read_point(const py::object& value, int size,
@@ -41,7 +34,14 @@ std::optional<Eigen::VectorXd> read_point(const py::object& value, int size,
     throw std::invalid_argument(what + " must be a sequence of " + std::to_string(size) +
                                 " numbers");
   Eigen::VectorXd point(size);
-  read_action(array, size, what, point);
+  read_vector(array, size, what, point);
+  for (int k = 0; k < size; ++k) {
+    if (!std::isfinite(point[k])) {
+      std::ostringstream text;
+      text << what << " has a non-finite value (component " << k << " is " << point[k] << ")";
+      throw std::invalid_argument(text.str());
+    }
+  }
   return point;
 }
 

@@ -19,12 +19,13 @@ using DoubleArray =
 // The shape of an array as numpy prints it: "(4,)", "(2, 4)".
 std::string shape_text(const pybind11::array& array);
 
-// Copies one action (shape (size,)) into `action`; throws when the shape is not (size,) or a
-// value is not finite. `what` names the caller ("FetchPush: action").
-void read_action(const DoubleArray& array, int size, const std::string& what,
-                 Eigen::Ref<Eigen::VectorXd> action);
+// Copies a vector of shape (size,) into `vector`; throws when the shape is not (size,). `what`
+// names the caller ("FetchPush: action"). The values are not checked: the C++ env refuses a
+// non-finite action itself.
+void read_vector(const DoubleArray& array, int size, const std::string& what,
+                 Eigen::Ref<Eigen::VectorXd> vector);
 
-// An xy or xyz override of a reset (shape (size,), finite), or nothing for None.
+// An xy or xyz override of a reset (shape (size,), every value finite), or nothing for None.
 std::optional<Eigen::VectorXd> read_point(const pybind11::object& value, int size,
                                           const std::string& what);
 

@@ -62,7 +62,7 @@ py::tuple PythonFetchEnv::step(const py::object& action) {
   const DoubleArray array = DoubleArray::ensure(action);
   if (!array) throw std::invalid_argument(id() + ": action must be an array of 4 numbers");
   Eigen::VectorXd a(action_size());
-  read_action(array, action_size(), id() + ": action", a);
+  read_vector(array, action_size(), id() + ": action", a);
   const rl::StepResult* result = nullptr;
   std::unique_lock lock(mutex_, std::defer_lock);
   {
@@ -76,17 +76,18 @@ py::tuple PythonFetchEnv::step(const py::object& action) {
                         result->truncated);
 }
 
-py::array_t<double> PythonFetchEnv::compute_reward(const py::object& achieved,
-                                                   const py::object& desired) const {
+py::array_t<double> goal_rewards(const sim::FetchEnv& env, const py::object& achieved,
+                                 const py::object& desired) {
+  const std::string& id = env.config().id;
   const DoubleArray a = DoubleArray::ensure(achieved);
   const DoubleArray d = DoubleArray::ensure(desired);
-  if (!a || !d) throw std::invalid_argument(id() + ": compute_reward takes two arrays of goals");
+  if (!a || !d) throw std::invalid_argument(id + ": compute_reward takes two arrays of goals");
   const std::string shapes = shape_text(a) + " and " + shape_text(d);
   if (a.ndim() < 1 || a.shape(a.ndim() - 1) != 3)
-    throw std::invalid_argument(id() + ": compute_reward: goals of shape " + shapes +
+    throw std::invalid_argument(id + ": compute_reward: goals of shape " + shapes +
                                 ", expected (..., 3)");
   if (a.ndim() != d.ndim() || !std::equal(a.shape(), a.shape() + a.ndim(), d.shape()))
-    throw std::invalid_argument(id() + ": compute_reward: goals of different shapes " + shapes);
+    throw std::invalid_argument(id + ": compute_reward: goals of different shapes " + shapes);
   const py::ssize_t count = a.size() / 3;
   // Goals as 3 x count column-major matrices (the C++ env's layout): row-major (count, 3).
   const Eigen::Map<const Eigen::MatrixXd> achieved_goals(a.data(), 3, count);
@@ -94,8 +95,13 @@ py::array_t<double> PythonFetchEnv::compute_reward(const py::object& achieved,
   std::vector<py::ssize_t> leading(a.shape(), a.shape() + a.ndim() - 1);
   py::array_t<double> rewards(leading);
   Eigen::Map<Eigen::VectorXd> out(rewards.mutable_data(), count);
-  env_->compute_reward(achieved_goals, desired_goals, out);  // reads the task config only
+  env.compute_reward(achieved_goals, desired_goals, out);  // reads the task config only
   return rewards;
+}
+
+py::array_t<double> PythonFetchEnv::compute_reward(const py::object& achieved,
+                                                   const py::object& desired) const {
+  return goal_rewards(*env_, achieved, desired);
 }
 
 py::array_t<std::uint8_t> PythonFetchEnv::render() {

@@ -37,8 +37,7 @@ class PythonFetchEnv {
   // The action (4 numbers) is clipped to [-1, 1] by the env; a wrong shape or a non-finite
   // value is a ValueError.
   pybind11::tuple step(const pybind11::object& action);
-  // Rewards of goal pairs: `achieved` and `desired` of the same shape (..., 3); returns an
-  // array of the leading shape. The C++ env's own reward, pair by pair.
+  // Rewards of goal pairs (goal_rewards): the C++ env's own reward, pair by pair.
   pybind11::array_t<double> compute_reward(const pybind11::object& achieved,
                                            const pybind11::object& desired) const;
   // The current scene as an RGB uint8 array (height, width, 3).
@@ -69,6 +68,11 @@ class PythonFetchEnv {
 
 // Registers FetchEnv in the module.
 void bind_fetch_env(pybind11::module_& module);
+
+// Rewards of goal pairs of `env`'s task: `achieved` and `desired` of the same shape (..., 3)
+// give an array of the leading shape; anything else is a ValueError naming the shapes.
+pybind11::array_t<double> goal_rewards(const sim::FetchEnv& env, const pybind11::object& achieved,
+                                       const pybind11::object& desired);
 
 // A copy of an Eigen vector as a new float64 numpy array.
 pybind11::array_t<double> to_array(const Eigen::VectorXd& vector);

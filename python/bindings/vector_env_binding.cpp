@@ -1,11 +1,10 @@
 #include "python/bindings/vector_env_binding.h"
 
 #include <algorithm>
-#include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include "python/bindings/array_checks.h"
+#include "python/bindings/fetch_env_binding.h"
 
 namespace nsr::python {
 
@@ -82,21 +81,16 @@ void PythonVectorEnv::step(const py::object& actions) {
   const double* data = array.data();
   py::gil_scoped_release release;
   std::lock_guard lock(mutex_);  // reset_instead_ and actions_ are shared too
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < size; ++k) {
-      const double value = data[i * size + k];
-      if (!std::isfinite(value) && !reset_instead_[i]) {
-        std::ostringstream text;
-        text << id_ << ": action of env " << i << " has a non-finite value (component " << k
-             << " is " << value << ")";
-        throw std::invalid_argument(text.str());
-      }
-    }
-  }
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < size; ++k) actions_(k, i) = reset_instead_[i] ? 0.0 : data[i * size + k];
+  // Row-major (num_envs, 4) into the column-major 4 x num_envs; sim::VectorEnv checks the values
+  // (non-finite: ValueError, nothing stepped) and ignores those of envs reset instead.
+  actions_ = Eigen::Map<const Eigen::MatrixXd>(data, size, n);
   vector_->step(actions_, reset_instead_);
   fill_arrays(true);
+}
+
+py::array_t<double> PythonVectorEnv::compute_reward(const py::object& achieved,
+                                                    const py::object& desired) const {
+  return goal_rewards(vector_->env(0), achieved, desired);
 }
 
 void bind_vector_env(py::module_& module) {
@@ -107,6 +101,8 @@ void bind_vector_env(py::module_& module) {
            py::arg("num_threads") = 1)
       .def("reset", &PythonVectorEnv::reset, py::arg("seed") = py::none())
       .def("step", &PythonVectorEnv::step, py::arg("actions"))
+      .def("compute_reward", &PythonVectorEnv::compute_reward, py::arg("achieved_goal"),
+           py::arg("desired_goal"))
       .def_property_readonly("id", &PythonVectorEnv::id)
       .def_property_readonly("num_envs", &PythonVectorEnv::num_envs)
       .def_property_readonly("num_threads", &PythonVectorEnv::num_threads)

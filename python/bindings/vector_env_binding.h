@@ -29,6 +29,10 @@ class PythonVectorEnv {
   // non-finite value is a ValueError and changes nothing.
   void step(const pybind11::object& actions);
 
+  // Rewards of goal pairs of the task (goal_rewards, through env 0).
+  pybind11::array_t<double> compute_reward(const pybind11::object& achieved,
+                                           const pybind11::object& desired) const;
+
   int num_envs() const { return vector_->num_envs(); }
   int num_threads() const { return vector_->num_threads(); }
   const std::string& id() const { return id_; }

@@ -91,7 +91,7 @@ class VectorEnv(_Base):
 
     def compute_reward(self, achieved_goal, desired_goal, info=None):
         """Rewards of goal pairs of shape (..., 3), as FetchEnv.compute_reward."""
-        return self._reward_env().compute_reward(achieved_goal, desired_goal)
+        return self._vector.compute_reward(achieved_goal, desired_goal)
 
     def close(self, **kwargs):
         """Nothing to release beyond what the garbage collector frees."""
@@ -101,9 +101,3 @@ class VectorEnv(_Base):
         obs = {"observation": v.observation, "achieved_goal": v.achieved_goal,
                "desired_goal": v.desired_goal}
         return {k: a.copy() for k, a in obs.items()} if self.copy else obs
-
-    def _reward_env(self):
-        # compute_reward needs only the task's reward; one single env made on first use.
-        if not hasattr(self, "_reward_fetch_env"):
-            self._reward_fetch_env = _core.FetchEnv(self.task, 1, 1, "default")
-        return self._reward_fetch_env

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -168,6 +169,16 @@ TEST(VectorEnvTest, RejectsBadArguments) {
   EXPECT_THROW(vec.step(Eigen::MatrixXd::Zero(4, 3)), std::invalid_argument);
   EXPECT_THROW(vec.step(Eigen::MatrixXd::Zero(3, 2)), std::invalid_argument);
   EXPECT_THROW(vec.observation(-1), std::out_of_range);
+  // A non-finite action of one env is refused before any env moves.
+  Eigen::MatrixXd bad = Eigen::MatrixXd::Zero(4, 2);
+  bad(2, 1) = std::nan("");
+  EXPECT_THROW(vec.step(bad), std::invalid_argument);
+  EXPECT_EQ(vec.env(0).elapsed_steps(), 0);
+  // ... unless that env is reset instead (its action unused).
+  vec.step(bad, std::vector<char>{0, 1});
+  EXPECT_EQ(vec.env(0).elapsed_steps(), 1);
+  EXPECT_EQ(vec.env(1).elapsed_steps(), 0);
+  vec.reset();
   // Still usable after a rejected step.
   vec.step(Eigen::MatrixXd::Zero(4, 2));
   EXPECT_EQ(vec.env(0).elapsed_steps(), 1);
