@@ -18,27 +18,28 @@ std::string shape_text(const py::array& array) {
   return text.str();
 }
 
-void read_vector(const DoubleArray& array, int size, const std::string& what,
+void read_vector(const DoubleArray& array, int size, const std::string& task, const char* what,
                  Eigen::Ref<Eigen::VectorXd> vector) {
   if (array.ndim() != 1 || array.shape(0) != size)
-    throw std::invalid_argument(what + " has shape " + shape_text(array) + ", expected (" +
-                                std::to_string(size) + ",)");
+    throw std::invalid_argument(task + ": " + what + " has shape " + shape_text(array) +
+                                ", expected (" + std::to_string(size) + ",)");
   std::copy(array.data(), array.data() + size, vector.data());
 }
 
 std::optional<Eigen::VectorXd> read_point(const py::object& value, int size,
-                                          const std::string& what) {
+                                          const std::string& task, const char* what) {
   if (value.is_none()) return std::nullopt;
   const DoubleArray array = DoubleArray::ensure(value);
   if (!array)
-    throw std::invalid_argument(what + " must be a sequence of " + std::to_string(size) +
-                                " numbers");
+    throw std::invalid_argument(task + ": " + what + " must be a sequence of " +
+                                std::to_string(size) + " numbers");
   Eigen::VectorXd point(size);
-  read_vector(array, size, what, point);
+  read_vector(array, size, task, what, point);
   for (int k = 0; k < size; ++k) {
     if (!std::isfinite(point[k])) {
       std::ostringstream text;
-      text << what << " has a non-finite value (component " << k << " is " << point[k] << ")";
+      text << task << ": " << what << " has a non-finite value (component " << k << " is "
+           << point[k] << ")";
       throw std::invalid_argument(text.str());
     }
   }

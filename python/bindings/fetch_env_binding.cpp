@@ -40,13 +40,13 @@ py::tuple PythonFetchEnv::reset(const py::object& seed, const py::object& object
                                 const py::object& goal, const py::object& gripper_xy) {
   const std::string& name = id();
   sim::ResetOverrides overrides;
-  if (auto xy = read_point(object_xy, 2, name + ": object_xy")) {
+  if (auto xy = read_point(object_xy, 2, name, "object_xy")) {
     if (!env_->config().has_object)
       throw std::invalid_argument(name + ": object_xy given, but the task has no object");
     overrides.object_xy = Eigen::Vector2d(*xy);
   }
-  if (auto p = read_point(goal, 3, name + ": goal")) overrides.goal = Eigen::Vector3d(*p);
-  if (auto xy = read_point(gripper_xy, 2, name + ": gripper_xy"))
+  if (auto p = read_point(goal, 3, name, "goal")) overrides.goal = Eigen::Vector3d(*p);
+  if (auto xy = read_point(gripper_xy, 2, name, "gripper_xy"))
     overrides.gripper_xy = Eigen::Vector2d(*xy);
   const std::optional<std::uint64_t> s = read_seed(seed, name + ": seed");
   std::unique_lock lock(mutex_, std::defer_lock);
@@ -61,8 +61,8 @@ py::tuple PythonFetchEnv::reset(const py::object& seed, const py::object& object
 py::tuple PythonFetchEnv::step(const py::object& action) {
   const DoubleArray array = DoubleArray::ensure(action);
   if (!array) throw std::invalid_argument(id() + ": action must be an array of 4 numbers");
-  Eigen::VectorXd a(action_size());
-  read_vector(array, action_size(), id() + ": action", a);
+  Eigen::Vector4d a;  // every Fetch task's action size: no allocation per step
+  read_vector(array, action_size(), id(), "action", a);
   const rl::StepResult* result = nullptr;
   std::unique_lock lock(mutex_, std::defer_lock);
   {
