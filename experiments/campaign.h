@@ -117,6 +117,8 @@ enum class CampaignRunState {
   kFinished,    // its `finished` marker is there
   kInProgress,  // it has a config.yaml but is not finished (running, stopped or killed)
   kNotStarted,  // no run there yet
+  kInResults,   // not finished there, but results/ holds it whole from this build's simulator
+                // (collected_with_simulator; `nsr campaign status` tells, run skips it)
 };
 
 // A run's state and how far it got.

@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "experiments/atomic_output_file.h"
+#include "experiments/progress_log.h"
 #include "experiments/run_folder.h"
 
 namespace nsr::experiments {
@@ -96,6 +97,27 @@ std::vector<CollectedRun> collect_finished_runs(const std::vector<PlannedJob>& p
     }
   }
   return collected;
+}
+
+bool collected_with_simulator(const fs::path& results_folder, const std::string& figure,
+                              const SweepPoint& point, const std::string& simulator) {
+  const fs::path folder = collected_run_folder(results_folder, figure, point);
+  std::error_code error;
+  for (const std::string& name : collected_run_files())
+    if (!fs::is_regular_file(folder / name, error)) return false;
+  // RunFolder reads the fingerprint line of the copied metadata.yaml as it does a run's.
+  if (RunFolder(folder).recorded_simulator() != simulator) return false;
+  try {
+    ExperimentConfig collected = load_experiment_config((folder / "config.yaml").string());
+    collected.runs_dir = point.config.runs_dir;  // where it ran is no setting of the run
+    if (!differing_keys(collected, point.config).empty()) return false;
+    const std::vector<ProgressRow> rows = ProgressLog::read(folder / "progress.csv");
+    const std::int64_t cycles =
+        std::int64_t(point.config.epochs) * std::int64_t(point.config.cycles_per_epoch);
+    return !rows.empty() && rows.back().cycle + 1 == cycles;
+  } catch (const std::exception&) {
+    return false;  // an unreadable copy is no finished run
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

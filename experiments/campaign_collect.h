@@ -54,6 +54,16 @@ std::string last_lines(const std::string& text, int count);
 std::vector<CollectedRun> collect_finished_runs(const std::vector<PlannedJob>& planned,
                                                 const std::filesystem::path& results_folder);
 
+// Whether <results>/<figure>/<name>/seed<k>/ already holds the whole run of `point` as this
+// build would make it: its metadata.yaml records the simulator fingerprint `simulator`, its
+// config.yaml has the point's settings (every key but runs_dir) and its progress.csv every
+// epoch of them. `nsr campaign run` skips such a run where its runs folder lacks it (a new
+// machine), so that no finished run of this simulator is run twice. Anything missing or
+// unreadable there counts as "no".
+bool collected_with_simulator(const std::filesystem::path& results_folder,
+                              const std::string& figure, const SweepPoint& point,
+                              const std::string& simulator);
+
 // ---------------------------------------------------------------------------------------------
 // The generated section of results/README.md
 // ---------------------------------------------------------------------------------------------

@@ -21,7 +21,9 @@
 #include "experiments/cli/sweep_command.h"
 #include "experiments/cli/train_command.h"
 #include "experiments/comparison_table.h"
+#include "experiments/run_folder.h"
 #include "experiments/run_results.h"
+#include "sim/simulator_fingerprint.h"
 
 namespace nsr::cli {
 
@@ -79,6 +81,16 @@ std::vector<const experiments::SweepPoint*> distinct_runs(const std::vector<Plan
   return runs;
 }
 
+// Whether the run of `point` (of a job of `figure`) need not run here: it is not finished in the
+// runs folder, but results/ holds it whole, made with this build's simulator (an earlier
+// machine ran it).
+bool in_results_only(const fs::path& results, const std::string& figure,
+                     const experiments::SweepPoint& point) {
+  return !experiments::RunFolder(point.folder).finished() &&
+         experiments::collected_with_simulator(results, figure, point,
+                                               sim::default_simulator_fingerprint());
+}
+
 // "job 2/5: fig3 (profile paper, seeds 0-2)".
 std::string job_title(const PlannedJob& plan, std::size_t index, std::size_t count) {
   return "job " + std::to_string(index + 1) + "/" + std::to_string(count) + ": " + plan.job.figure +
@@ -91,8 +103,8 @@ std::string job_title(const PlannedJob& plan, std::size_t index, std::size_t cou
 
 // `nsr campaign run`.
 int run_jobs(const CampaignArguments& args, const experiments::Campaign& campaign,
-             const std::vector<PlannedJob>& planned, const fs::path& runs, std::ostream& out,
-             std::ostream& err) {
+             const std::vector<PlannedJob>& planned, const fs::path& runs,
+             const fs::path& results, std::ostream& out, std::ostream& err) {
   if (args.jobs < 1)
     throw UsageError("--jobs: expected at least 1, got " + std::to_string(args.jobs));
   const experiments::CampaignLock lock(runs);
@@ -114,11 +126,24 @@ int run_jobs(const CampaignArguments& args, const experiments::Campaign& campaig
         std::to_string(plan.sweeps.size()) + " config" + (plan.sweeps.size() == 1 ? "" : "s"));
     bool failed = false;
     for (const experiments::CampaignSweep& campaign_sweep : plan.sweeps) {
+      // The seeds to run: all but those results/ holds whole from this simulator.
+      std::string seeds;
+      for (const experiments::SweepPoint& point : campaign_sweep.points) {
+        if (in_results_only(results, plan.job.figure, point)) {
+          say("nsr campaign: " + point.folder.lexically_relative(runs).string() +
+              ": in results/ from this simulator (" + sim::default_simulator_fingerprint() +
+              "), not run again");
+          continue;
+        }
+        if (!seeds.empty()) seeds += ',';
+        seeds += std::to_string(point.config.seed);
+      }
+      if (seeds.empty()) continue;
       SweepArguments sweep;
       sweep.positional = {campaign_sweep.config.string()};
       sweep.positional.insert(sweep.positional.end(), campaign_sweep.overrides.begin(),
                               campaign_sweep.overrides.end());
-      sweep.seeds = campaign_sweep.seeds;
+      sweep.seeds = seeds;
       sweep.jobs = args.jobs;
       sweep.program = args.program;
       const int code = run_sweep_command(sweep, out, err);
@@ -151,7 +176,7 @@ int run_jobs(const CampaignArguments& args, const experiments::Campaign& campaig
 
 // `nsr campaign status`.
 int print_status(const experiments::Campaign& campaign, const std::vector<PlannedJob>& planned,
-                 const fs::path& runs, std::ostream& out) {
+                 const fs::path& runs, const fs::path& results, std::ostream& out) {
   const std::optional<std::string> holder = experiments::campaign_lock_holder(runs);
   out << "nsr campaign: " << campaign.file.string() << ", runs in " << runs.string() << ": "
       << (holder ? "running (pid " + *holder + ")" : std::string("not running")) << '\n';
@@ -159,10 +184,13 @@ int print_status(const experiments::Campaign& campaign, const std::vector<Planne
   for (std::size_t j = 0; j < planned.size(); ++j) {
     const PlannedJob& plan = planned[j];
     std::vector<std::string> lines;
-    int counts[3] = {0, 0, 0};  // finished, in progress, not started
+    int counts[4] = {0, 0, 0, 0};  // finished, in progress, not started, in results
     for (const experiments::CampaignSweep& sweep : plan.sweeps) {
       for (const experiments::SweepPoint& point : sweep.points) {
-        const experiments::CampaignRunStatus status = experiments::campaign_run_status(point);
+        experiments::CampaignRunStatus status = experiments::campaign_run_status(point);
+        if (status.state != CampaignRunState::kFinished &&
+            in_results_only(results, plan.job.figure, point))
+          status.state = CampaignRunState::kInResults;
         states[point.folder] = status.state;
         ++counts[int(status.state)];
         std::string line = "  ";
@@ -180,20 +208,28 @@ int print_status(const experiments::Campaign& campaign, const std::vector<Planne
           case CampaignRunState::kNotStarted:
             line += "not started  ";
             break;
+          case CampaignRunState::kInResults:
+            line += "in results   ";
+            break;
         }
         line += point.folder.lexically_relative(runs).string();
-        if (status.state != CampaignRunState::kNotStarted) line += "  " + epochs + time;
+        if (status.state == CampaignRunState::kInResults)
+          line += "  (results/, this simulator)";
+        else if (status.state != CampaignRunState::kNotStarted)
+          line += "  " + epochs + time;
         lines.push_back(line);
       }
     }
     out << job_title(plan, j, planned.size()) << ": " << counts[0] << " finished, " << counts[1]
-        << " in progress, " << counts[2] << " not started\n";
+        << " in progress, " << counts[2] << " not started"
+        << (counts[3] ? ", " + std::to_string(counts[3]) + " in results" : std::string()) << '\n';
     for (const std::string& line : lines) out << line << '\n';
   }
-  int totals[3] = {0, 0, 0};
+  int totals[4] = {0, 0, 0, 0};
   for (const auto& [folder, state] : states) ++totals[int(state)];
   out << "total: " << runs_text(states.size()) << ": " << totals[0] << " finished, " << totals[1]
-      << " in progress, " << totals[2] << " not started\n";
+      << " in progress, " << totals[2] << " not started"
+      << (totals[3] ? ", " + std::to_string(totals[3]) + " in results" : std::string()) << '\n';
   return 0;
 }
 
@@ -310,9 +346,11 @@ CLI::App* add_campaign_command(CLI::App& app, CampaignArguments& args) {
       sub->add_option("--jobs,-j", args.jobs, "runs at a time (default 1)");
       sub->add_option("--program", args.program)->group("");  // hidden: for the tests
     }
-    if (name == "collect")
-      sub->add_option("--results-dir", args.results_dir,
-                      "where the runs are copied to (default the job list's folder)");
+    sub->add_option("--results-dir", args.results_dir,
+                    name == "collect"
+                        ? "where the runs are copied to (default the job list's folder)"
+                        : "the collected results; runs there whole from this simulator are not "
+                          "run again (default the job list's folder)");
     sub->parse_complete_callback([&args, name] { args.action = name; });
   }
   return campaign;
@@ -323,8 +361,10 @@ int run_campaign_command(const CampaignArguments& args, std::ostream& out, std::
   const fs::path runs = runs_folder(args);
   const experiments::Campaign campaign = experiments::load_campaign(file, NSR_DATA_DIR);
   const std::vector<PlannedJob> planned = experiments::plan_campaign(campaign, runs);
-  if (args.action == "run") return run_jobs(args, campaign, planned, runs, out, err);
-  if (args.action == "status") return print_status(campaign, planned, runs, out);
+  if (args.action == "run")
+    return run_jobs(args, campaign, planned, runs, results_folder(args), out, err);
+  if (args.action == "status")
+    return print_status(campaign, planned, runs, results_folder(args), out);
   if (args.action == "collect") return collect(campaign, planned, results_folder(args), out, err);
   throw UsageError("expected run, status or collect (see nsr campaign --help)");
 }

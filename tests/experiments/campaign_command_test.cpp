@@ -3,7 +3,8 @@
 // status shows finished, in-progress and unstarted runs, collect copies exactly the finished
 // runs, a second start skips the finished run, resumes the stopped one and runs the rest, and
 // the tables in README.md are recomputed from the copied CSVs (edited after the runs folder is
-// gone, they change). Also: one campaign per runs folder, the runs folder from
+// gone, they change). On a new machine, the runs results/ holds whole from this simulator are
+// not run again. Also: one campaign per runs folder, the runs folder from
 // NSR_CAMPAIGN_DIR, and the job list's errors.
 
 #include <fcntl.h>
@@ -260,6 +261,70 @@ TEST_F(CampaignCommandTest, KilledCampaignResumesAndCollectsExactlyTheFinishedRu
             std::string::npos)
       << readme;  // the IQM is 1 from the first epoch on: both milestones at epoch 1
   EXPECT_EQ(files_below(results_), expected);  // nothing lost
+}
+
+// ---------------------------------------------------------------------------------------------
+// A new machine: the runs folder is empty, results/ holds what earlier machines finished
+// ---------------------------------------------------------------------------------------------
+
+TEST_F(CampaignCommandTest, RunsInResultsFromThisSimulatorAreNotRunAgain) {
+  // Only the short job (beta), run and collected.
+  std::ofstream(jobs_) << "jobs:\n"
+                       << "  - figure: beta\n"
+                       << "    configs: [" << (folder_ / "tiny.yaml").string() << "]\n"
+                       << "    profile: smoke\n"
+                       << "    seeds: 0-1\n"
+                       << "    reference: none\n";
+  ASSERT_EQ(campaign("run").exit_code, 0);
+  ASSERT_EQ(campaign("collect").exit_code, 0);
+  const fs::path collected = results_ / "beta" / "tiny" / "seed0";
+  ASSERT_TRUE(fs::exists(collected / "metadata.yaml"));
+  const std::string progress_before = read_text(collected / "progress.csv");
+
+  // A new machine (no runs folder); seed 1's copy is made incomplete (its last row dropped).
+  fs::remove_all(runs_);
+  const fs::path incomplete = results_ / "beta" / "tiny" / "seed1" / "progress.csv";
+  std::string rows = read_text(incomplete);
+  rows.erase(rows.rfind('\n', rows.size() - 2) + 1);
+  std::ofstream(incomplete, std::ios::trunc) << rows;
+
+  const std::vector<std::string> where{jobs_.string(), "--runs-dir", runs_.string(),
+                                       "--results-dir", results_.string()};
+  std::vector<std::string> status_args{"campaign", "status"};
+  status_args.insert(status_args.end(), where.begin(), where.end());
+  RunResult state = run(status_args);
+  ASSERT_EQ(state.exit_code, 0) << state.err;
+  EXPECT_NE(state.out.find("  in results   beta/tiny/seed0  (results/, this simulator)"),
+            std::string::npos)
+      << state.out;
+  EXPECT_NE(state.out.find("  not started  beta/tiny/seed1"), std::string::npos) << state.out;
+  EXPECT_NE(state.out.find("total: 2 runs: 0 finished, 0 in progress, 1 not started, 1 in "
+                           "results"),
+            std::string::npos)
+      << state.out;
+
+  std::vector<std::string> run_args{"campaign", "run"};
+  run_args.insert(run_args.end(), where.begin(), where.end());
+  run_args.insert(run_args.end(), {"--program", NSR_PROGRAM});
+  RunResult ran = run(run_args);
+  ASSERT_EQ(ran.exit_code, 0) << ran.err;
+  EXPECT_NE(ran.out.find("nsr campaign: beta/tiny/seed0: in results/ from this simulator"),
+            std::string::npos)
+      << ran.out;
+  EXPECT_FALSE(fs::exists(run_folder("beta", 0)));  // not run again
+  EXPECT_TRUE(experiments::RunFolder(run_folder("beta", 1)).finished());
+  EXPECT_EQ(read_text(collected / "progress.csv"), progress_before);  // untouched
+
+  // A copy made with another simulator does not count: that run runs again.
+  fs::remove_all(runs_);
+  std::string metadata = read_text(collected / "metadata.yaml");
+  const std::size_t line = metadata.find("simulator: ");
+  ASSERT_NE(line, std::string::npos);
+  metadata.replace(line, metadata.find('\n', line) - line, "simulator: \"0123456789abcdef\"");
+  std::ofstream(collected / "metadata.yaml", std::ios::trunc) << metadata;
+  ran = run(run_args);
+  ASSERT_EQ(ran.exit_code, 0) << ran.err;
+  EXPECT_TRUE(experiments::RunFolder(run_folder("beta", 0)).finished());
 }
 
 // ---------------------------------------------------------------------------------------------
