@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "experiments/build_info.h"
+
 namespace nsr::experiments {
 
 namespace {
@@ -104,6 +106,14 @@ GitState read_git_state(const std::filesystem::path& repository) {
   return state;
 }
 
+GitState build_git_state() {
+  GitState state;
+  state.commit = kBuildCommit;
+  state.dirty = kBuildDirty;
+  state.known = state.commit != "unknown";
+  return state;
+}
+
 std::filesystem::path RunFolder::path_for(const ExperimentConfig& config) {
   return std::filesystem::path(config.runs_dir) / config.name /
          ("seed" + std::to_string(config.seed));
@@ -114,7 +124,8 @@ std::filesystem::path RunFolder::checkpoint_file(int rank) const {
                             : "checkpoint.rank" + std::to_string(rank) + ".ckpt");
 }
 
-void RunFolder::create(const ExperimentConfig& config, const GitState& git, int processes,
+void RunFolder::create(const ExperimentConfig& config, const GitState& build,
+                       const GitState& source_tree, int processes,
                        const std::string& simulator) const {
   if (std::filesystem::exists(config_file()))
     throw std::runtime_error(path_.string() + " already holds a run; continue it with `nsr train " +
@@ -129,8 +140,15 @@ void RunFolder::create(const ExperimentConfig& config, const GitState& git, int 
       1LL * config.cycles_per_epoch * config.rollouts_per_worker * config.workers * processes;
   std::ostringstream metadata;
   metadata << "# nsr-bullet run metadata\n"
-           << "git_commit: " << git.commit << "\n"
-           << "git_dirty: " << (git.known ? (git.dirty ? "true" : "false") : "unknown") << "\n"
+           << "git_commit: " << build.commit << "  # the commit nsr was built from\n"
+           << "git_dirty: " << (build.known ? (build.dirty ? "true" : "false") : "unknown") << "\n";
+  // The source tree, where it is not what the program was built from.
+  if (source_tree.known &&
+      (!build.known || source_tree.commit != build.commit || source_tree.dirty != build.dirty))
+    metadata << "source_commit: " << source_tree.commit
+             << "  # the source tree's at the start: not this build's\n"
+             << "source_dirty: " << (source_tree.dirty ? "true" : "false") << "\n";
+  metadata
            << "simulator: " << yaml_quoted(simulator) << "\n"
            << "started: " << now_iso8601() << "\n"
            << "host: " << host << "\n"

@@ -1,7 +1,8 @@
 #pragma once
 // The folder of one training run, runs/<name>/seed<k>/, and what lives in it:
 //   config.yaml        the resolved config (every key), written when the run starts
-//   metadata.yaml      the project's git commit and whether the tree was dirty, the
+//   metadata.yaml      the git commit the program was built from and whether its tree was
+//                      dirty (and the source tree's, where it differs when the run starts), the
 //                      simulator's fingerprint (sim/simulator_fingerprint), host, CPU model and
 //                      count, start time
 //   progress.csv       one row per cycle (experiments/progress_log)
@@ -18,7 +19,7 @@
 
 namespace nsr::experiments {
 
-// The git state of the project a run was started from.
+// A git state of the project: the one a build was made from, or the source tree's now.
 struct GitState {
   std::string commit = "unknown";  // `git rev-parse HEAD`, or "unknown" without git
   bool dirty = false;              // uncommitted changes to tracked files
@@ -27,6 +28,9 @@ struct GitState {
 
 // Asks git about the repository at `repository` (the project's source folder).
 GitState read_git_state(const std::filesystem::path& repository);
+
+// The git state this program was built from (experiments/build_info.h, fixed at build time).
+GitState build_git_state();
 
 // The CPU model in the text of a /proc/cpuinfo: the value of its first "model name" line (x86),
 // else of its first "Model", "Hardware" or "cpu model" line; "unknown" when there is none.
@@ -62,11 +66,15 @@ class RunFolder {
   bool finished() const { return std::filesystem::exists(finished_marker()); }
   bool has_checkpoint() const { return std::filesystem::exists(checkpoint_file()); }
 
-  // Creates the folder and writes config.yaml and metadata.yaml for a new run made with the
-  // simulator whose fingerprint is `simulator`. Throws std::runtime_error when the folder
-  // already holds a run (naming it, and suggesting `nsr train --resume`) or cannot be written.
-  void create(const ExperimentConfig& config, const GitState& git, int processes,
-              const std::string& simulator) const;
+  // Creates the folder and writes config.yaml and metadata.yaml for a new run of a program
+  // built from `build`, started while the source tree was at `source_tree`, made with the
+  // simulator whose fingerprint is `simulator`. metadata.yaml's git_commit and git_dirty are
+  // the build's; source_commit and source_dirty are written only when the source tree is known
+  // and differs from the build (a `git pull` or an edit without a rebuild). Throws
+  // std::runtime_error when the folder already holds a run (naming it, and suggesting
+  // `nsr train --resume`) or cannot be written.
+  void create(const ExperimentConfig& config, const GitState& build, const GitState& source_tree,
+              int processes, const std::string& simulator) const;
   // The simulator fingerprint metadata.yaml records ("" for a run from before fingerprints, or
   // without metadata).
   std::string recorded_simulator() const;

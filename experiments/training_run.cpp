@@ -1,7 +1,9 @@
 #include "experiments/training_run.h"
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -35,7 +37,7 @@ TrainingRun::TrainingRun(const ExperimentConfig& config, const RunFolder& folder
     // A finished run extended by more epochs is no longer finished (until it is again).
     if (rank_ == 0 && !trainer_->finished()) std::filesystem::remove(folder_.finished_marker());
   } else if (rank_ == 0) {
-    folder_.create(config_, read_git_state(NSR_DATA_DIR), processes_,
+    folder_.create(config_, build_git_state(), read_git_state(NSR_DATA_DIR), processes_,
                    sim::default_simulator_fingerprint());
   }
   // Every rank waits until rank 0 has made the folder (a sum is a barrier).
@@ -72,7 +74,10 @@ void TrainingRun::log(const std::string& line) {
   if (rank_ != 0) return;
   std::ofstream file(folder_.log_file(), std::ios::app);
   file << line << '\n';
-  if (!file) throw std::runtime_error(folder_.log_file().string() + ": cannot write");
+  file.flush();  // a failure shows only once the buffer is written: report it here
+  if (!file)
+    throw std::runtime_error(folder_.log_file().string() + ": cannot write: " +
+                             std::strerror(errno));
 }
 
 void TrainingRun::checkpoint() {
