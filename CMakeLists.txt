@@ -13,10 +13,23 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra)
-# The learner's matrix products run at AVX-512 speed only when compiled for the machine's CPU.
-option(NSR_NATIVE_ARCH "Compile for this machine's CPU (-march=native)" ON)
-if(NSR_NATIVE_ARCH)
-  add_compile_options(-march=native)
+# The instruction set the code is compiled for (-march): "native", this machine's CPU (the
+# default: the learner's matrix products run at AVX-512 speed only so), or a portable x86-64
+# level for binaries that run elsewhere, e.g. on a cluster's older nodes: x86-64-v3 (AVX2 and
+# FMA, Intel Haswell / AMD Excavator and later: the portable build the README describes),
+# x86-64-v2 (SSE4.2) or x86-64 (SSE2). A program started on a CPU without an extension it was
+# built for says so in one line and exits 2 (experiments/cpu_check.h).
+set(NSR_ARCH "native" CACHE STRING "Instruction set: native, x86-64-v4, x86-64-v3, x86-64-v2 or x86-64")
+set_property(CACHE NSR_ARCH PROPERTY STRINGS native x86-64-v4 x86-64-v3 x86-64-v2 x86-64)
+if(NOT NSR_ARCH MATCHES "^(native|x86-64|x86-64-v2|x86-64-v3|x86-64-v4)$")
+  message(FATAL_ERROR "NSR_ARCH=${NSR_ARCH}: use native, x86-64-v4, x86-64-v3, x86-64-v2 or x86-64")
+endif()
+set(NSR_NATIVE_ARCH OFF)
+if(NSR_ARCH STREQUAL "native")
+  set(NSR_NATIVE_ARCH ON)
+endif()
+add_compile_options(-march=${NSR_ARCH})
+if(NOT NSR_ARCH MATCHES "^x86-64(-v2)?$")
   # Keep Eigen's objects 16-byte aligned as without AVX: Bullet allocates its constraint classes
   # (ours derive from them) 16-byte aligned, and sim/ and rl/ pass Eigen vectors to each other.
   # Eigen still uses the wide instructions, with unaligned loads.

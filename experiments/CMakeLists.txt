@@ -7,7 +7,8 @@
 # nsr_experiments: configs, run folders, logs, statistics
 # ---------------------------------------------------------------------------------------------
 file(GLOB NSR_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
-list(REMOVE_ITEM NSR_EXPERIMENTS_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp")
+list(REMOVE_ITEM NSR_EXPERIMENTS_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/cpu_check.cpp")
 # The commit the build is made from (build_info.h), rewritten at every build when it changed.
 set(NSR_BUILD_COMMIT_SOURCE "${CMAKE_CURRENT_BINARY_DIR}/generated/build_commit.cpp")
 add_custom_target(nsr_build_commit
@@ -23,11 +24,24 @@ if(NSR_BUILD_TYPE_TEXT STREQUAL "")
   set(NSR_BUILD_TYPE_TEXT "no build type")
 endif()
 set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/build_info.cpp" PROPERTIES
-  COMPILE_DEFINITIONS "NSR_VERSION=\"${PROJECT_VERSION}\";NSR_BUILD_TYPE=\"${NSR_BUILD_TYPE_TEXT}\";$<$<BOOL:${NSR_NATIVE_ARCH}>:NSR_NATIVE_BUILD>")
+  COMPILE_DEFINITIONS "NSR_VERSION=\"${PROJECT_VERSION}\";NSR_BUILD_TYPE=\"${NSR_BUILD_TYPE_TEXT}\"")
+set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/required_cpu_features.cpp" PROPERTIES
+  COMPILE_DEFINITIONS "NSR_ARCH_NAME=\"${NSR_ARCH}\"")
 target_include_directories(nsr_experiments PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_features(nsr_experiments PUBLIC cxx_std_20)
 target_compile_definitions(nsr_experiments PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
 target_link_libraries(nsr_experiments PUBLIC nsr_rl nsr_sim nsr_render yaml-cpp)
+
+# ---------------------------------------------------------------------------------------------
+# nsr_cpu_check: the startup check of the CPU's instruction sets (cpu_check.h), compiled for the
+# baseline x86-64 (this -march comes after the project's), linked as an object into every
+# program and module that must refuse a CPU it was not built for (an object, not an archive
+# member, so that its constructor is always linked in)
+# ---------------------------------------------------------------------------------------------
+add_library(nsr_cpu_check OBJECT cpu_check.cpp)
+target_include_directories(nsr_cpu_check PUBLIC "${PROJECT_SOURCE_DIR}")
+target_compile_features(nsr_cpu_check PUBLIC cxx_std_20)
+target_compile_options(nsr_cpu_check PRIVATE -march=x86-64 -mtune=generic)
 
 # ---------------------------------------------------------------------------------------------
 # nsr_cli: the commands
@@ -46,4 +60,4 @@ target_link_libraries(nsr_cli
 # nsr: the program (build/experiments/nsr)
 # ---------------------------------------------------------------------------------------------
 add_executable(nsr main.cpp)
-target_link_libraries(nsr PRIVATE nsr_cli)
+target_link_libraries(nsr PRIVATE nsr_cpu_check nsr_cli)

@@ -1,5 +1,7 @@
 #include "experiments/build_info.h"
 
+#include "experiments/cpu_check.h"
+
 namespace nsr::experiments {
 
 namespace {
@@ -28,10 +30,7 @@ std::string build_description() {
   std::string text = std::string("nsr-bullet ") + NSR_VERSION + ", commit " + commit.substr(0, 12) +
                      (kBuildDirty ? " (dirty)" : "") + ", " + NSR_BUILD_TYPE + ", " +
                      instruction_set();
-#ifdef NSR_NATIVE_BUILD
-  text += " (-march=native)";
-#endif
-  return text;
+  return text + " (-march=" + kBuildArchitecture + ")";
 }
 
 }  // namespace nsr::experiments

@@ -25,3 +25,10 @@ if(TARGET campaign_command_test)
   add_dependencies(campaign_command_test nsr)
   target_compile_definitions(campaign_command_test PRIVATE NSR_PROGRAM="$<TARGET_FILE:nsr>")
 endif()
+# cpu_check_test: the check itself (an object of its own, linked into the test as into nsr),
+# and the real program refusing a CPU without an extension of its build.
+if(TARGET cpu_check_test)
+  target_link_libraries(cpu_check_test PRIVATE nsr_cpu_check)
+  add_dependencies(cpu_check_test nsr)
+  target_compile_definitions(cpu_check_test PRIVATE NSR_PROGRAM="$<TARGET_FILE:nsr>")
+endif()
