@@ -83,6 +83,9 @@ if(NSR_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 
+# `cmake --install` and `cpack` (cmake/install.cmake).
+include(cmake/install.cmake)
+
 if(NSR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -27,7 +27,7 @@ set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/build_info.cpp" PROPERT
   COMPILE_DEFINITIONS "NSR_VERSION=\"${PROJECT_VERSION}\";NSR_BUILD_TYPE=\"${NSR_BUILD_TYPE_TEXT}\"")
 set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/required_cpu_features.cpp" PROPERTIES
   COMPILE_DEFINITIONS "NSR_ARCH_NAME=\"${NSR_ARCH}\"")
-target_include_directories(nsr_experiments PUBLIC "${PROJECT_SOURCE_DIR}")
+target_include_directories(nsr_experiments PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>")
 target_compile_features(nsr_experiments PUBLIC cxx_std_20)
 target_compile_definitions(nsr_experiments PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
 target_link_libraries(nsr_experiments PUBLIC nsr_rl nsr_sim nsr_render yaml-cpp)

@@ -8,11 +8,13 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "sim/data_directory.h"
+
 namespace nsr::experiments {
 
 namespace fs = std::filesystem;
 
-fs::path paper_folder() { return fs::path(NSR_DATA_DIR) / "experiments" / "paper"; }
+fs::path paper_folder() { return sim::data_directory() / "experiments" / "paper"; }
 
 std::vector<std::string> paper_names(bool profiles) {
   const fs::path folder = profiles ? paper_folder() / "profiles" : paper_folder();

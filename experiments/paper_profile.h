@@ -16,7 +16,8 @@ struct PaperProfile {
   std::vector<std::string> overrides;  // every other key, in file order
 };
 
-// experiments/paper/ of the project (NSR_DATA_DIR).
+// experiments/paper/ of the data folder (sim/data_directory.h: the source tree, or share/nsr-bullet
+// of an install).
 std::filesystem::path paper_folder();
 
 // The names of the figure folders (every folder but profiles/) or, with `profiles`, of the

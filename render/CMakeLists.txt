@@ -30,7 +30,7 @@ endif()
 
 file(GLOB NSR_RENDER_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_library(nsr_render STATIC ${NSR_RENDER_SOURCES})
-target_include_directories(nsr_render PUBLIC "${PROJECT_SOURCE_DIR}")
+target_include_directories(nsr_render PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>")
 # OSMesa's and FFmpeg's headers; public because render/osmesa_library.h and
 # render/ffmpeg_library.h include them (the tests of those tables do too).
 target_include_directories(nsr_render SYSTEM PUBLIC ${OSMESA_INCLUDE_DIRS} ${FFMPEG_INCLUDE_DIRS})

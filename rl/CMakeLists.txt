@@ -3,7 +3,7 @@
 # or OpenGL. Every rl/*.cpp belongs to nsr_rl (one class per header/source pair); the MPI ones
 # (mpi_session, mpi_reducer) only when MPI is found (below).
 add_library(nsr_goal_env INTERFACE)
-target_include_directories(nsr_goal_env INTERFACE "${PROJECT_SOURCE_DIR}")
+target_include_directories(nsr_goal_env INTERFACE "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>")
 target_link_libraries(nsr_goal_env INTERFACE Eigen3::Eigen)
 target_compile_features(nsr_goal_env INTERFACE cxx_std_20)
 
@@ -12,7 +12,7 @@ set(NSR_RL_MPI_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/mpi_session.cpp"
                        "${CMAKE_CURRENT_SOURCE_DIR}/mpi_reducer.cpp")
 list(REMOVE_ITEM NSR_RL_SOURCES ${NSR_RL_MPI_SOURCES})
 add_library(nsr_rl STATIC ${NSR_RL_SOURCES})
-target_include_directories(nsr_rl PUBLIC "${PROJECT_SOURCE_DIR}")
+target_include_directories(nsr_rl PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>")
 target_link_libraries(nsr_rl PUBLIC nsr_goal_env Eigen3::Eigen Threads::Threads)
 # Eigen's matrix products get their blocking buffers from the stack up to this size, so a
 # training update allocates nothing on the heap.

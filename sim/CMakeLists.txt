@@ -3,6 +3,7 @@ add_library(nsr_sim
   collision_dispatcher.cpp
   collision_filter.cpp
   contact_material.cpp
+  data_directory.cpp
   fetch_env.cpp
   fetch_robot.cpp
   fetch_task.cpp
@@ -32,7 +33,7 @@ add_library(nsr_sim
   urdf_loader.cpp
   vector_env.cpp
 )
-target_include_directories(nsr_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(nsr_sim PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>")
 target_compile_definitions(nsr_sim PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
 # TinyXML (libtinyxml-dev, urdfdom's own XML parser) reports where malformed XML breaks.
 find_library(TINYXML_LIBRARY tinyxml REQUIRED)

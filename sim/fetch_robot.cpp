@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "sim/data_directory.h"
 #include "sim/joint_damping_forces.h"
 #include "sim/joint_spring_damper_constraint.h"
 #include "sim/mesh_library.h"
@@ -152,7 +153,7 @@ UrdfLoadOptions fetch_load_options(const FetchRobotOptions& options) {
 }  // namespace
 
 std::string FetchRobotOptions::default_fetch_urdf_path() {
-  return project_data_directory() + "/robots/fetch.urdf";
+  return (data_directory() / "robots" / "fetch.urdf").string();
 }
 
 Eigen::Quaterniond FetchRobot::gripper_down_orientation() {

@@ -13,13 +13,7 @@
 #include "sim/mujoco_joint_inertia.h"
 #include "sim/physics_world.h"
 
-#ifndef NSR_DATA_DIR
-#error "NSR_DATA_DIR must be defined by the build"
-#endif
-
 namespace nsr::sim {
-
-std::string project_data_directory() { return NSR_DATA_DIR; }
 
 // ---------------------------------------------------------------------------------------------
 // Construction and ownership

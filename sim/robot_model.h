@@ -185,7 +185,4 @@ class RobotModel : public PhysicsWorld::SubstepListener {
 // Sets every row's remembered (warm-start) impulse of a constraint to zero.
 void clear_applied_impulses(btMultiBodyConstraint& constraint);
 
-// Path of the project's data folder (robots/, meshes/), compiled in from the build.
-std::string project_data_directory();
-
 }  // namespace nsr::sim

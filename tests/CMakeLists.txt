@@ -23,7 +23,7 @@ endfunction()
 # ---------------------------------------------------------------------------------------------
 # Suites (each folder only once it has a CMakeLists.txt)
 # ---------------------------------------------------------------------------------------------
-foreach(suite IN ITEMS sim rl experiments render)
+foreach(suite IN ITEMS sim rl experiments render install)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt")
     add_subdirectory(${suite})
   endif()

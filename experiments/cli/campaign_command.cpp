@@ -23,6 +23,7 @@
 #include "experiments/comparison_table.h"
 #include "experiments/run_folder.h"
 #include "experiments/run_results.h"
+#include "sim/data_directory.h"
 #include "sim/simulator_fingerprint.h"
 
 namespace nsr::cli {
@@ -40,7 +41,7 @@ using experiments::PlannedJob;
 // The job list file: CAMPAIGN, or the project's results/campaign.yaml.
 fs::path campaign_file(const CampaignArguments& args) {
   if (!args.file.empty()) return args.file;
-  return fs::path(NSR_DATA_DIR) / "results" / "campaign.yaml";
+  return sim::data_directory() / "results" / "campaign.yaml";
 }
 
 // The runs folder (absolute): --runs-dir, else $NSR_CAMPAIGN_DIR, else ~/nsr-campaign.
@@ -359,7 +360,7 @@ CLI::App* add_campaign_command(CLI::App& app, CampaignArguments& args) {
 int run_campaign_command(const CampaignArguments& args, std::ostream& out, std::ostream& err) {
   const fs::path file = campaign_file(args);
   const fs::path runs = runs_folder(args);
-  const experiments::Campaign campaign = experiments::load_campaign(file, NSR_DATA_DIR);
+  const experiments::Campaign campaign = experiments::load_campaign(file, sim::data_directory());
   const std::vector<PlannedJob> planned = experiments::plan_campaign(campaign, runs);
   if (args.action == "run")
     return run_jobs(args, campaign, planned, runs, results_folder(args), out, err);

@@ -29,6 +29,7 @@
 #include "experiments/cli/arguments.h"
 #include "experiments/run_results.h"
 #include "experiments/statistics.h"
+#include "sim/data_directory.h"
 
 extern char** environ;
 
@@ -377,8 +378,8 @@ std::string last_line(const std::string& text) {
   return {};
 }
 
-// The plot script of the project.
-fs::path plot_script() { return fs::path(NSR_DATA_DIR) / "experiments" / "plot.py"; }
+// The plot script of the project (in its data folder).
+fs::path plot_script() { return sim::data_directory() / "experiments" / "plot.py"; }
 
 }  // namespace
 
