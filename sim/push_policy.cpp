@@ -136,16 +136,91 @@ class KeepOut {
 
 }  // namespace
 
-Eigen::Vector4d PushPolicy::act(const rl::GoalObservation& observation) {
-  require_size(observation, 23, "PushPolicy");
+// ---------------------------------------------------------------------------------------------
+// One step: the geometry, then push or travel
+// ---------------------------------------------------------------------------------------------
+
+struct PushPolicy::PushGeometry {
+  Eigen::Matrix3d R_WObject;    // the object's rotation
+  Eigen::Vector2d launch;       // Slide: the launch velocity (m/s; zero for Push)
+  Eigen::Vector2d u;            // the push line's direction
+  Eigen::Vector2d n;            // across it
+  Eigen::Vector2d rel;          // grip xy relative to the object centre
+  double push_z = 0.0;          // grip z while pushing
+  double dz = 0.0;              // push_z - grip z
+  KeepOut keep_out;             // where the fingers at push height would overlap the object
+  Eigen::Vector2d contact_rel;  // grip xy, relative to the object, where the fingers touch it
+  double contact = 0.0;         // centre distance of that point along the line
+  double gap = 0.0;             // > 0: the grip is behind the contact point (not touching)
+  double lateral = 0.0;         // the grip's distance off the push line
+};
+
+PushPolicy::PushGeometry PushPolicy::push_geometry(const rl::GoalObservation& observation,
+                                                   const Eigen::Vector2d& to_goal,
+                                                   double distance) const {
   const Params& p = params_;
   const Eigen::Vector3d grip = grip_position(observation);
   const Eigen::Vector3d object = object_position(observation);
-  const Eigen::Matrix3d R_WObject = object_rotation(observation.observation.segment<3>(11));
-  const Eigen::Vector3d goal = goal_position(observation);
-  const double grip_speed = observation.observation.segment<2>(20).norm();  // m per step
+  PushGeometry g;
+  g.R_WObject = object_rotation(observation.observation.segment<3>(11));
 
-  // The push line: object -> goal in the table plane.
+  // The push line: towards the goal, or (Slide) along the velocity that lets the puck coast to
+  // creep_distance_m short of it (towards the goal when it is closer than that).
+  g.launch = Eigen::Vector2d::Zero();
+  if (p.coast_deceleration_m_s2 > 0.0) {
+    const double coast = std::max(distance - p.creep_distance_m, 0.0);
+    g.launch = launch_velocity(coast / distance * to_goal, p.coast_deceleration_m_s2);
+  }
+  g.u = g.launch.norm() > 1e-9 ? Eigen::Vector2d(g.launch.normalized())
+                               : Eigen::Vector2d(to_goal / distance);
+  g.n = Eigen::Vector2d(-g.u.y(), g.u.x());
+  g.rel = grip.head<2>() - object.head<2>();
+  g.push_z = object.z() + p.push_height_m;
+  g.dz = g.push_z - grip.z();
+
+  // Where the fingers at push height would overlap the object.
+  auto add_direction = [&](const Eigen::Vector2d& w) {
+    g.keep_out.add(w, object_extent(g.R_WObject, w) + finger_extent(w));
+  };
+  add_direction(Eigen::Vector2d::UnitX());
+  add_direction(Eigen::Vector2d::UnitY());
+  if (p.shape == Shape::kBox) {
+    // The edge normals of a box lying on a face: its two most horizontal axes.
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d axis = g.R_WObject.col(k).head<2>();
+      if (axis.norm() > 0.3) add_direction(axis.normalized());
+    }
+  }
+  for (int k = 0; k < 16; ++k) {
+    const double angle = std::numbers::pi * k / 16.0;
+    add_direction(Eigen::Vector2d(std::cos(angle), std::sin(angle)));
+  }
+  // Where the grip is when the fingers touch the object and push it along the line. A box is
+  // pushed from straight behind its centre. A round puck moves along the contact normal, so a
+  // flat finger face would push it along that face's normal: it is pushed with the fingers'
+  // corner on the line instead (unless the line is within a few degrees of a face normal).
+  if (p.shape == Shape::kBox) {
+    g.contact_rel = -g.keep_out.exit_distance(-g.u) * g.u;
+  } else {
+    auto side = [](double c) { return std::abs(c) < 0.05 ? 0.0 : (c > 0 ? 1.0 : -1.0); };
+    const Eigen::Vector2d corner(p.finger_half_x_m * side(g.u.x()),
+                                 p.finger_half_y_m * side(g.u.y()));
+    g.contact_rel = -object_extent(g.R_WObject, g.u) * g.u - corner;
+  }
+  g.contact = -g.contact_rel.dot(g.u);
+  const Eigen::Vector2d offset = g.rel - g.contact_rel;
+  g.gap = -offset.dot(g.u);
+  g.lateral = offset.dot(g.n);
+  return g;
+}
+
+Eigen::Vector4d PushPolicy::act(const rl::GoalObservation& observation) {
+  require_size(observation, 23, "PushPolicy");
+  const Params& p = params_;
+  const Eigen::Vector3d object = object_position(observation);
+  const Eigen::Vector3d goal = goal_position(observation);
+
+  // The push line: object -> goal in the table plane. Hold once the object is there.
   const Eigen::Vector2d to_goal = goal.head<2>() - object.head<2>();
   const double distance = to_goal.norm();
   if (distance < p.done_radius_m) done_ = true;
@@ -161,129 +236,92 @@ Eigen::Vector4d PushPolicy::act(const rl::GoalObservation& observation) {
     if (speed_m_s > 0.05 && !pushing_) return Eigen::Vector4d::Zero();
   }
 
-  // The push line: towards the goal, or (Slide) along the velocity that lets the puck coast to
-  // creep_distance_m short of it (towards the goal when it is closer than that).
-  Eigen::Vector2d launch = Eigen::Vector2d::Zero();
-  if (p.coast_deceleration_m_s2 > 0.0) {
-    const double coast = std::max(distance - p.creep_distance_m, 0.0);
-    launch = launch_velocity(coast / distance * to_goal, p.coast_deceleration_m_s2);
-  }
-  const Eigen::Vector2d u = launch.norm() > 1e-9 ? Eigen::Vector2d(launch.normalized())
-                                                 : Eigen::Vector2d(to_goal / distance);
-  const Eigen::Vector2d n(-u.y(), u.x());  // across it
-  const Eigen::Vector2d rel = grip.head<2>() - object.head<2>();
-  const double push_z = object.z() + p.push_height_m;
-  const double dz = push_z - grip.z();
-
-  // Where the fingers at push height would overlap the object.
-  KeepOut keep_out;
-  auto add_direction = [&](const Eigen::Vector2d& w) {
-    keep_out.add(w, object_extent(R_WObject, w) + finger_extent(w));
-  };
-  add_direction(Eigen::Vector2d::UnitX());
-  add_direction(Eigen::Vector2d::UnitY());
-  if (p.shape == Shape::kBox) {
-    // The edge normals of a box lying on a face: its two most horizontal axes.
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector2d axis = R_WObject.col(k).head<2>();
-      if (axis.norm() > 0.3) add_direction(axis.normalized());
-    }
-  }
-  for (int k = 0; k < 16; ++k) {
-    const double angle = std::numbers::pi * k / 16.0;
-    add_direction(Eigen::Vector2d(std::cos(angle), std::sin(angle)));
-  }
-  // Where the grip is when the fingers touch the object and push it along the line. A box is
-  // pushed from straight behind its centre. A round puck moves along the contact normal, so a
-  // flat finger face would push it along that face's normal: it is pushed with the fingers'
-  // corner on the line instead (unless the line is within a few degrees of a face normal).
-  Eigen::Vector2d contact_rel;
-  if (p.shape == Shape::kBox) {
-    contact_rel = -keep_out.exit_distance(-u) * u;
-  } else {
-    auto side = [](double c) { return std::abs(c) < 0.05 ? 0.0 : (c > 0 ? 1.0 : -1.0); };
-    const Eigen::Vector2d corner(p.finger_half_x_m * side(u.x()), p.finger_half_y_m * side(u.y()));
-    contact_rel = -object_extent(R_WObject, u) * u - corner;
-  }
-  const double contact = -contact_rel.dot(u);  // centre distance along the line
-  const Eigen::Vector2d offset = rel - contact_rel;
-  const double gap = -offset.dot(u);     // > 0: not yet touching
-  const double lateral = offset.dot(n);  // off the push line
-
+  const PushGeometry g = push_geometry(observation, to_goal, distance);
   // Start pushing from close behind the contact point, on the line, at push height; keep
   // pushing while the gripper stays behind the object and near the line.
   if (!pushing_) {
-    pushing_ = std::abs(lateral) < p.align_tolerance_m && gap > -0.004 &&
-               gap < p.standoff_margin_m + 0.02 && std::abs(dz) < 0.012;
+    pushing_ = std::abs(g.lateral) < p.align_tolerance_m && g.gap > -0.004 &&
+               g.gap < p.standoff_margin_m + 0.02 && std::abs(g.dz) < 0.012;
   } else {
-    pushing_ = std::abs(lateral) < p.lateral_limit_m && gap > -0.5 * contact &&
-               gap < p.standoff_margin_m + 0.04 && std::abs(dz) < 0.02;
+    pushing_ = std::abs(g.lateral) < p.lateral_limit_m && g.gap > -0.5 * g.contact &&
+               g.gap < p.standoff_margin_m + 0.04 && std::abs(g.dz) < 0.02;
   }
-
   if (!pushing_) push_command_ = 0.0;
-  if (pushing_) {
-    descending_ = false;
-    integral_.setZero();
-    last_target_.setConstant(1e9);
-    // Grip travel still to go: to where it ends when the object sits on the goal.
-    const double remaining = distance + gap;
-    double push = std::clamp(p.push_gain * remaining, 0.0, p.push_speed_max);
-    if (p.coast_deceleration_m_s2 > 0.0) {
-      // Slide: creep into contact (a fast impact would bounce the puck away at an uncontrolled
-      // speed), then carry the puck, speeding up, and let go once it moves fast enough to coast
-      // the rest of the way (the launch speed).
-      const double v_object = object_velocity_per_step(observation).head<2>().dot(u) / kEnvStep_s;
-      const double v_needed = launch.norm();
-      if (gap > 0.004 && v_object < 0.05) {
-        push = p.creep_speed;
-      } else if (v_object >= p.release_fraction * v_needed) {
-        pushing_ = false;  // let go: stop here and wait while the puck coasts
-        push_command_ = 0.0;
-        return Eigen::Vector4d::Zero();
-      } else {
-        // Speed up gradually, so that the puck stays on the fingers instead of being kicked,
-        // and never beyond the release speed.
-        push = std::min({p.push_speed_max, std::max(push_command_, p.creep_speed) + p.push_ramp,
-                         v_needed / p.kick_factor * kEnvStep_s / kTravelPerUnitAction_m});
-      }
-      push_command_ = push;
+  return pushing_ ? push_action(observation, g, distance) : travel_action(observation, g);
+}
+
+Eigen::Vector4d PushPolicy::push_action(const rl::GoalObservation& observation,
+                                        const PushGeometry& g, double distance) {
+  const Params& p = params_;
+  descending_ = false;
+  integral_.setZero();
+  last_target_.setConstant(1e9);
+  // Grip travel still to go: to where it ends when the object sits on the goal.
+  const double remaining = distance + g.gap;
+  double push = std::clamp(p.push_gain * remaining, 0.0, p.push_speed_max);
+  if (p.coast_deceleration_m_s2 > 0.0) {
+    // Slide: creep into contact (a fast impact would bounce the puck away at an uncontrolled
+    // speed), then carry the puck, speeding up, and let go once it moves fast enough to coast
+    // the rest of the way (the launch speed).
+    const double v_object = object_velocity_per_step(observation).head<2>().dot(g.u) / kEnvStep_s;
+    const double v_needed = g.launch.norm();
+    if (g.gap > 0.004 && v_object < 0.05) {
+      push = p.creep_speed;
+    } else if (v_object >= p.release_fraction * v_needed) {
+      pushing_ = false;  // let go: stop here and wait while the puck coasts
+      push_command_ = 0.0;
+      return Eigen::Vector4d::Zero();
+    } else {
+      // Speed up gradually, so that the puck stays on the fingers instead of being kicked,
+      // and never beyond the release speed.
+      push = std::min({p.push_speed_max, std::max(push_command_, p.creep_speed) + p.push_ramp,
+                       v_needed / p.kick_factor * kEnvStep_s / kTravelPerUnitAction_m});
     }
-    const Eigen::Vector2d xy = push * u - p.lateral_gain * lateral * n;
-    return clipped(Eigen::Vector3d(xy.x(), xy.y(), p.travel_gain * dz), 0.0);
+    push_command_ = push;
   }
+  const Eigen::Vector2d xy = push * g.u - p.lateral_gain * g.lateral * g.n;
+  return clipped(Eigen::Vector3d(xy.x(), xy.y(), p.travel_gain * g.dz), 0.0);
+}
+
+Eigen::Vector4d PushPolicy::travel_action(const rl::GoalObservation& observation,
+                                          const PushGeometry& g) {
+  const Params& p = params_;
+  const Eigen::Vector3d grip = grip_position(observation);
+  const Eigen::Vector3d object = object_position(observation);
+  const double grip_speed = observation.observation.segment<2>(20).norm();  // m per step
 
   // Go to the staging point behind the contact point, at push height when the straight way
   // there stays clear of the object, above it otherwise.
-  const Eigen::Vector2d staging_rel = contact_rel - p.standoff_margin_m * u;
+  const Eigen::Vector2d staging_rel = g.contact_rel - p.standoff_margin_m * g.u;
   const Eigen::Vector2d staging = object.head<2>() + staging_rel;
   const double safe_z = object.z() + p.safe_height_m;
   const bool high = grip.z() > safe_z - 0.01;
-  const double to_staging = (staging_rel - rel).norm();
-  const bool over_object = keep_out.contains(rel, 0.002);
+  const double to_staging = (staging_rel - g.rel).norm();
+  const bool over_object = g.keep_out.contains(g.rel, 0.002);
   // Descend over the staging point, or (near full stretch, where the arm cannot quite get there)
   // over any point close to it that is behind the object and clear of it.
   if (!descending_ && high) {
-    const bool stuck_close = to_staging < 0.025 && grip_speed < 0.002 && rel.dot(u) < 0.0 &&
-                             std::abs(lateral) < p.align_tolerance_m &&
-                             !keep_out.contains(rel, 0.004);
+    const bool stuck_close = to_staging < 0.025 && grip_speed < 0.002 && g.rel.dot(g.u) < 0.0 &&
+                             std::abs(g.lateral) < p.align_tolerance_m &&
+                             !g.keep_out.contains(g.rel, 0.004);
     descending_ = to_staging < 0.01 || stuck_close;
   }
   if (descending_ && (over_object || to_staging > 0.04)) descending_ = false;
 
   Eigen::Vector3d target;
   if (descending_) {
-    target << staging, push_z;
+    target << staging, g.push_z;
   } else if (!high && !over_object &&
-             !keep_out.segment_hits(rel, staging_rel, p.clearance_margin_m)) {
-    target << staging, push_z;  // go there at push height
+             !g.keep_out.segment_hits(g.rel, staging_rel, p.clearance_margin_m)) {
+    target << staging, g.push_z;  // go there at push height
   } else if (high) {
     target << staging, safe_z;  // travel above the object
   } else {
     // Rise first, moving away from the object while rising when close to it.
     target << grip.head<2>(), safe_z + 0.01;
-    const double r = rel.norm();
-    const double clear = contact + p.clearance_margin_m;
-    if (r > 1e-9 && r < clear) target.head<2>() += (clear - r) * rel / r;
+    const double r = g.rel.norm();
+    const double clear = g.contact + p.clearance_margin_m;
+    if (r > 1e-9 && r < clear) target.head<2>() += (clear - r) * g.rel / r;
   }
   // PI control in xy (the integral restarts whenever the target jumps), P in z.
   if ((target.head<2>() - last_target_.head<2>()).norm() > 0.01) integral_.setZero();

@@ -97,6 +97,20 @@ class PushPolicy : public ScriptedPolicy {
   double finger_extent(const Eigen::Vector2d& w) const;
 
  private:
+  // One step's push geometry: the push line, the keep-out region, where the fingers meet the
+  // object and where the grip is relative to that (defined in push_policy.cpp).
+  struct PushGeometry;
+  // The geometry of this step for the object -> goal line `to_goal` (of length `distance`).
+  PushGeometry push_geometry(const rl::GoalObservation& observation, const Eigen::Vector2d& to_goal,
+                             double distance) const;
+  // The action while pushing along the line (Slide: creep into contact, carry, let go); clears
+  // pushing_ when it lets go.
+  Eigen::Vector4d push_action(const rl::GoalObservation& observation, const PushGeometry& g,
+                              double distance);
+  // The action towards the staging point behind the contact point: at push height where the
+  // way is clear, else over the object, then down (PI in xy, P in z).
+  Eigen::Vector4d travel_action(const rl::GoalObservation& observation, const PushGeometry& g);
+
   Params params_;              // geometry and tuning
   bool pushing_ = false;       // pushing along the line (else travelling)
   bool descending_ = false;    // lowering the gripper onto the staging point
