@@ -98,18 +98,7 @@ void SampleWeighting::compute(ConstVectorRef novelty, Random& rng) {
                                 " novelties, expected 1 to " + std::to_string(max_batch_));
   }
   batch_size_ = n;
-
-  // Batch statistics in double, two passes: m = mean(n), s = unbiased (N - 1) std. A batch of
-  // one sample has no unbiased std (the reference gets NaN); it is given s = 0.
-  double sum = 0.0;
-  for (int i = 0; i < n; ++i) sum += novelty[i];
-  novelty_mean_ = sum / n;
-  double squares = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double deviation = novelty[i] - novelty_mean_;
-    squares += deviation * deviation;
-  }
-  novelty_std_ = n > 1 ? std::sqrt(squares / (n - 1)) : 0.0;
+  compute_batch_statistics(novelty);
 
   const double s = novelty_std_;
   const double epsilon = parameters_.std_epsilon;
@@ -149,55 +138,85 @@ void SampleWeighting::compute(ConstVectorRef novelty, Random& rng) {
     }
 
     case WeightingMode::kRandom:
-    case WeightingMode::kRandomScalar: {
-      // The nsr weights (in the pass-0 column as scratch) give the Normal's mean and unbiased
-      // std; the draws replace them and are not clamped.
-      fill_nsr_weights(novelty, weights);
-      double total = 0.0;
-      for (int i = 0; i < n; ++i) total += weights[i];
-      const double mean = total / n;
-      double spread = 0.0;
-      for (int i = 0; i < n; ++i) spread += (weights[i] - mean) * (weights[i] - mean);
-      const double std = n > 1 ? std::sqrt(spread / (n - 1)) : 0.0;
-      draw_normal(mean, std, rng, reference);
-      if (mode_ == WeightingMode::kRandom) {
-        weights = reference;
-        break;
-      }
-      // Why constants: the reference multiplies the (B,) draws u with the (B, 1) TD error and
-      // Q columns, which broadcasts to B x B matrices with entries δ_i·u_j and Q_i·u_j, and
-      // their means factorise:
-      //   critic: mean_ij (δ_i·u_j)² = mean_i δ_i² · mean_j u_j²,
-      //   actor:  mean_ij Q_i·u_j    = mean_i Q_i · mean_j u_j.
-      // With u a constant, the same losses and gradients come from the per-sample form
-      // mean_i (c_i·δ_i)² and mean_i a_i·Q_i with constant vectors c = sqrt(mean(u²)) (the
-      // critic weight is squared with δ) and a = mean(u).
-      double sum_u = 0.0;
-      double sum_u2 = 0.0;
-      for (int i = 0; i < n; ++i) {
-        sum_u += reference[i];
-        sum_u2 += double(reference[i]) * reference[i];
-      }
-      weights.setConstant(static_cast<float>(std::sqrt(sum_u2 / n)));
-      actor_weights_.head(n).setConstant(static_cast<float>(sum_u / n));
+    case WeightingMode::kRandomScalar:
+      fill_random_weights(novelty, rng);
       break;
-    }
 
     case WeightingMode::kCounts:
-      // c_i = clamp(trunc(z_i / s) + bias, min, max), trunc toward zero as torch's .int();
-      // s = 0 means every sample is at the mean (z / s taken as 0).
-      for (int i = 0; i < n; ++i) {
-        const double scaled = nsr_score(novelty[i], novelty_mean_, s, epsilon);
-        reference[i] = static_cast<float>(std::clamp(std::trunc(scaled) + bias, low, high));
-      }
-      for (int k = 0; k < kCountPasses; ++k) {
-        fill_pass_mask(reference, k, pass_weights_.col(k).head(n));
-      }
+      fill_count_weights(novelty);
       break;
   }
 
   weight_mean_ = reference.mean();
   weight_max_ = reference.maxCoeff();
+}
+
+void SampleWeighting::compute_batch_statistics(ConstVectorRef novelty) {
+  // Batch statistics in double, two passes: m = mean(n), s = unbiased (N - 1) std. A batch of
+  // one sample has no unbiased std (the reference gets NaN); it is given s = 0.
+  const int n = static_cast<int>(novelty.size());
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) sum += novelty[i];
+  novelty_mean_ = sum / n;
+  double squares = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double deviation = novelty[i] - novelty_mean_;
+    squares += deviation * deviation;
+  }
+  novelty_std_ = n > 1 ? std::sqrt(squares / (n - 1)) : 0.0;
+}
+
+void SampleWeighting::fill_random_weights(ConstVectorRef novelty, Random& rng) {
+  const int n = static_cast<int>(novelty.size());
+  auto reference = reference_.head(n);
+  auto weights = pass_weights_.col(0).head(n);
+  // The nsr weights (in the pass-0 column as scratch) give the Normal's mean and unbiased
+  // std; the draws replace them and are not clamped.
+  fill_nsr_weights(novelty, weights);
+  double total = 0.0;
+  for (int i = 0; i < n; ++i) total += weights[i];
+  const double mean = total / n;
+  double spread = 0.0;
+  for (int i = 0; i < n; ++i) spread += (weights[i] - mean) * (weights[i] - mean);
+  const double std = n > 1 ? std::sqrt(spread / (n - 1)) : 0.0;
+  draw_normal(mean, std, rng, reference);
+  if (mode_ == WeightingMode::kRandom) {
+    weights = reference;
+    return;
+  }
+  // Why constants: the reference multiplies the (B,) draws u with the (B, 1) TD error and
+  // Q columns, which broadcasts to B x B matrices with entries δ_i·u_j and Q_i·u_j, and
+  // their means factorise:
+  //   critic: mean_ij (δ_i·u_j)² = mean_i δ_i² · mean_j u_j²,
+  //   actor:  mean_ij Q_i·u_j    = mean_i Q_i · mean_j u_j.
+  // With u a constant, the same losses and gradients come from the per-sample form
+  // mean_i (c_i·δ_i)² and mean_i a_i·Q_i with constant vectors c = sqrt(mean(u²)) (the
+  // critic weight is squared with δ) and a = mean(u).
+  double sum_u = 0.0;
+  double sum_u2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    sum_u += reference[i];
+    sum_u2 += double(reference[i]) * reference[i];
+  }
+  weights.setConstant(static_cast<float>(std::sqrt(sum_u2 / n)));
+  actor_weights_.head(n).setConstant(static_cast<float>(sum_u / n));
+}
+
+void SampleWeighting::fill_count_weights(ConstVectorRef novelty) {
+  const int n = static_cast<int>(novelty.size());
+  auto reference = reference_.head(n);
+  // c_i = clamp(trunc(z_i / s) + bias, min, max), trunc toward zero as torch's .int();
+  // s = 0 means every sample is at the mean (z / s taken as 0).
+  for (int i = 0; i < n; ++i) {
+    const double scaled =
+        nsr_score(novelty[i], novelty_mean_, novelty_std_, parameters_.std_epsilon);
+    reference[i] = static_cast<float>(
+        std::clamp(std::trunc(scaled) + parameters_.bias, double(parameters_.min),
+                   double(parameters_.max)));
+  }
+  for (int k = 0; k < kCountPasses; ++k) {
+    fill_pass_mask(reference, k, pass_weights_.col(k).head(n));
+  }
 }
 
 void SampleWeighting::fill_nsr_weights(ConstVectorRef novelty, VectorRef out) const {

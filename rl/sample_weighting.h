@@ -162,6 +162,13 @@ class SampleWeighting {
   double novelty_std() const { return novelty_std_; }
 
  private:
+  // m and s of the batch `novelty` into novelty_mean_ and novelty_std_ (two passes, double).
+  void compute_batch_statistics(ConstVectorRef novelty);
+  // kRandom and kRandomScalar: Normal draws with the nsr weights' mean and std into
+  // reference_, and the pass-0 (and, kRandomScalar, actor) weights from them.
+  void fill_random_weights(ConstVectorRef novelty, Random& rng);
+  // kCounts: the integer counts into reference_ and each pass's 0/1 mask into pass_weights_.
+  void fill_count_weights(ConstVectorRef novelty);
   // The kNsr weights of `novelty` into `out`, from the stored m and s.
   void fill_nsr_weights(ConstVectorRef novelty, VectorRef out) const;
   // Draws `out`_i = mean + std · normal(), one draw per sample in order.
