@@ -373,6 +373,10 @@ struct SceneRenderer::Resources {
   std::vector<unsigned> frame_indices;
   std::vector<Draw> draws;            // the frame's visuals (reused between frames)
   std::vector<Draw*> lit_order;       // the same, front to back, the floor last
+  Eigen::Vector3d scene_min, scene_max;      // the frame's world bounds of every visual
+  Eigen::Vector3d casters_min, casters_max;  // ... and of those that cast shadows
+  std::size_t lit_index_count = 0;           // the lit pass's indices (first in frame_indices)
+  std::size_t shadow_index_count = 0;        // the shadow pass's (after them)
   GLint shadow_half_texel = -1;
   GLuint shadow_fbo = 0, shadow_texture = 0;
   int shadow_size = 0;  // texels per side of the current shadow map
@@ -435,9 +439,20 @@ void SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& cam
                                 std::to_string(height) + " outside 1x1 to " +
                                 std::to_string(max_size_) + "x" + std::to_string(max_size_));
   context_->make_current();
+
+  prepare_framebuffers(width, height);
+  collect_visuals(snapshot);
+  const Eigen::Matrix4d light_matrix = light_view_projection();
+  upload_triangles(camera);
+  draw_passes(camera, width, height, light_matrix, image);
+}
+
+// The light comes from above, slightly from the robot's front left.
+const Eigen::Vector3d kTowardsLight = Eigen::Vector3d(0.35, 0.25, 1.0).normalized();
+
+void SceneRenderer::prepare_framebuffers(int width, int height) {
   const GlApi& gl = context_->gl();
   Resources& r = *resources_;
-
   // The shadow map for this size: a depth texture compared in the shader (hardware PCF).
   const int shadow_size = shadow_map_size(width, height);
   if (shadow_size != r.shadow_size) {
@@ -488,12 +503,17 @@ void SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& cam
     r.height = height;
     r.readback.resize(static_cast<std::size_t>(width) * height * 4);
   }
+}
 
+void SceneRenderer::collect_visuals(const sim::SceneSnapshot& snapshot) {
+  Resources& r = *resources_;
   // The mesh and model matrix (mesh frame to world) of every visual; meshes load once.
   std::vector<Draw>& draws = r.draws;
   draws.clear();
-  Eigen::Vector3d scene_min = Eigen::Vector3d::Constant(INFINITY);
-  Eigen::Vector3d scene_max = Eigen::Vector3d::Constant(-INFINITY);
+  Eigen::Vector3d& scene_min = r.scene_min;
+  Eigen::Vector3d& scene_max = r.scene_max;
+  scene_min = Eigen::Vector3d::Constant(INFINITY);
+  scene_max = Eigen::Vector3d::Constant(-INFINITY);
   for (const sim::SceneVisual& visual : snapshot.visuals) {
     const Mesh* mesh = nullptr;
     Eigen::Vector3d scale = Eigen::Vector3d::Ones();
@@ -543,8 +563,10 @@ void SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& cam
   }
   // The light comes from above, so a visual entirely below every other one (the floor) shades
   // nothing: the shadow pass skips it. What casts shadows bounds where shadows can fall.
-  Eigen::Vector3d casters_min = Eigen::Vector3d::Constant(INFINITY);
-  Eigen::Vector3d casters_max = Eigen::Vector3d::Constant(-INFINITY);
+  Eigen::Vector3d& casters_min = r.casters_min;
+  Eigen::Vector3d& casters_max = r.casters_max;
+  casters_min = Eigen::Vector3d::Constant(INFINITY);
+  casters_max = Eigen::Vector3d::Constant(-INFINITY);
   for (Draw& draw : draws) {
     double lowest_other = INFINITY;
     for (const Draw& other : draws)
@@ -558,12 +580,20 @@ void SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& cam
     casters_min = scene_min;
     casters_max = scene_max;
   }
+}
 
-  // The light: a directional light from above, slightly from the robot's front left. Its
+Eigen::Matrix4d SceneRenderer::light_view_projection() const {
+  const Resources& r = *resources_;
+  // The light: a directional light from above (kTowardsLight). Its
   // orthographic view spans, across the light, the casters' bounds (a shadow falls within its
   // caster's outline seen from the light) and, along it, the whole scene's (with a small
   // margin): the shadow map's texels go where shadows can be.
-  const Eigen::Vector3d towards_light = Eigen::Vector3d(0.35, 0.25, 1.0).normalized();
+  const Eigen::Vector3d& towards_light = kTowardsLight;
+  const std::vector<Draw>& draws = r.draws;
+  const Eigen::Vector3d& scene_min = r.scene_min;
+  const Eigen::Vector3d& scene_max = r.scene_max;
+  const Eigen::Vector3d& casters_min = r.casters_min;
+  const Eigen::Vector3d& casters_max = r.casters_max;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = 1.0;
   if (!draws.empty()) {
@@ -589,11 +619,15 @@ void SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& cam
   const double margin = 0.01 * radius;
   light_min.array() -= margin;
   light_max.array() += margin;
-  const Eigen::Matrix4d light_view_projection =
-      orthographic(light_min.x(), light_max.x(), light_min.y(), light_max.y(), -light_max.z(),
-                   -light_min.z()) *
-      light_view;
+  return orthographic(light_min.x(), light_max.x(), light_min.y(), light_max.y(), -light_max.z(),
+                      -light_min.z()) *
+         light_view;
+}
 
+void SceneRenderer::upload_triangles(const Camera& camera) {
+  const GlApi& gl = context_->gl();
+  Resources& r = *resources_;
+  std::vector<Draw>& draws = r.draws;
   // The frame's triangles in world coordinates: the lit pass's indices front to back with the
   // floor last (llvmpipe tests depth before shading, so fragments hidden behind what is already
   // drawn cost little), then the shadow pass's (the casters only).
@@ -627,13 +661,13 @@ void SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& cam
     }
     for (const unsigned index : mesh.indices) r.frame_indices.push_back(draw.first_vertex + index);
   }
-  const std::size_t lit_index_count = r.frame_indices.size();
+  r.lit_index_count = r.frame_indices.size();
   for (const Draw* draw : lit_order) {
     if (!draw->casts_shadow) continue;
     for (const unsigned index : draw->mesh->data.indices)
       r.frame_indices.push_back(draw->first_vertex + index);
   }
-  const std::size_t shadow_index_count = r.frame_indices.size() - lit_index_count;
+  r.shadow_index_count = r.frame_indices.size() - r.lit_index_count;
   gl.BindVertexArray(r.frame_vao);
   gl.BindBuffer(GL_ARRAY_BUFFER, r.frame_vbo);
   gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(r.frame_vertices.size() * sizeof(float)),
@@ -641,11 +675,19 @@ void SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& cam
   gl.BufferData(GL_ELEMENT_ARRAY_BUFFER,
                 static_cast<GLsizeiptr>(r.frame_indices.size() * sizeof(unsigned)),
                 r.frame_indices.data(), GL_STREAM_DRAW);
+}
 
+void SceneRenderer::draw_passes(const Camera& camera, int width, int height,
+                                const Eigen::Matrix4d& light_view_projection, Image& image) {
+  const GlApi& gl = context_->gl();
+  Resources& r = *resources_;
   gl.Enable(GL_DEPTH_TEST);
   gl.Disable(GL_CULL_FACE);
   gl.Enable(GL_FRAMEBUFFER_SRGB);  // the lit pass writes linear colour, stored sRGB-encoded
   const Eigen::Matrix4f light_matrix = to_float(light_view_projection);
+  const int shadow_size = r.shadow_size;
+  const std::size_t lit_index_count = r.lit_index_count;
+  const std::size_t shadow_index_count = r.shadow_index_count;
 
   // Pass 1: depth from the light.
   gl.BindFramebuffer(GL_FRAMEBUFFER, r.shadow_fbo);
@@ -670,7 +712,7 @@ void SceneRenderer::render(const sim::SceneSnapshot& snapshot, const Camera& cam
   gl.UseProgram(r.lit_program);
   const Eigen::Matrix4f view_projection = to_float(
       camera.projection_matrix(static_cast<double>(width) / height) * camera.view_matrix());
-  const Eigen::Vector3f light_direction = towards_light.cast<float>();
+  const Eigen::Vector3f light_direction = kTowardsLight.cast<float>();
   const Eigen::Vector3f eye = camera.eye().cast<float>();
   gl.UniformMatrix4fv(r.view_projection, 1, GL_FALSE, view_projection.data());
   gl.UniformMatrix4fv(r.light_view_projection, 1, GL_FALSE, light_matrix.data());

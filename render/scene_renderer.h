@@ -40,6 +40,22 @@ class SceneRenderer {
   int max_size() const { return max_size_; }
 
  private:
+  // The steps of a frame, in render's order (scene_renderer.cpp).
+  // The shadow map and the frame's framebuffer at this image size (remade when it changes).
+  void prepare_framebuffers(int width, int height);
+  // Every visual's mesh, model matrix and world bounds (meshes load once), which ones cast
+  // shadows, and the bounds of the scene and of the casters.
+  void collect_visuals(const sim::SceneSnapshot& snapshot);
+  // The light's orthographic view-projection, fitted to the casters across the light and the
+  // whole scene along it.
+  Eigen::Matrix4d light_view_projection() const;
+  // The frame's triangles in world coordinates into the vertex and index buffers: the lit
+  // pass's, front to back from the camera with the floor last, then the shadow pass's.
+  void upload_triangles(const Camera& camera);
+  // Pass 1 (depth from the light), pass 2 (lit) and the read-back into `image`.
+  void draw_passes(const Camera& camera, int width, int height,
+                   const Eigen::Matrix4d& light_view_projection, Image& image);
+
   struct Resources;                         // GL objects (shaders, meshes, framebuffers)
   std::unique_ptr<OsmesaContext> context_;  // first in, last out
   std::unique_ptr<Resources> resources_;
