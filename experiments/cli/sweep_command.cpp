@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "experiments/cli/arguments.h"
+#include "experiments/cli/stop_on_interrupt.h"
 #include "experiments/cli/train_command.h"
 #include "experiments/experiment_config.h"
 #include "experiments/run_folder.h"
@@ -38,36 +39,6 @@ using Clock = std::chrono::steady_clock;
 
 // The run's output file in its folder.
 constexpr const char* kSweepLogName = "sweep.log";
-
-// ---------------------------------------------------------------------------------------------
-// Ctrl-C
-// ---------------------------------------------------------------------------------------------
-
-// Set by SIGINT (and SIGTERM) while a sweep is going on.
-std::atomic<bool> g_sweep_stop_requested{false};
-
-extern "C" void request_sweep_stop(int) { g_sweep_stop_requested.store(true); }
-
-// Installs the stop handler for its lifetime and restores the previous one after.
-class StopSweepOnInterrupt {
- public:
-  StopSweepOnInterrupt() {
-    g_sweep_stop_requested.store(false);
-    struct sigaction action {};
-    action.sa_handler = request_sweep_stop;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &previous_interrupt_);
-    sigaction(SIGTERM, &action, &previous_terminate_);
-  }
-  ~StopSweepOnInterrupt() {
-    sigaction(SIGINT, &previous_interrupt_, nullptr);
-    sigaction(SIGTERM, &previous_terminate_, nullptr);
-  }
-
- private:
-  struct sigaction previous_interrupt_ {};
-  struct sigaction previous_terminate_ {};
-};
 
 // ---------------------------------------------------------------------------------------------
 // Child processes
@@ -373,11 +344,11 @@ int run_sweep_command(const SweepArguments& args, std::ostream& out, std::ostrea
     }
   };
 
-  StopSweepOnInterrupt stop_on_interrupt;
+  StopOnInterrupt stop_on_interrupt;
   bool stop_passed_on = false;
   std::size_t next = 0;
   while (true) {
-    const bool stopping = g_sweep_stop_requested.load();
+    const bool stopping = StopOnInterrupt::requested().load();
     if (stopping && !stop_passed_on) {
       stop_passed_on = true;
       if (!running.empty())

@@ -1,14 +1,13 @@
 #include "experiments/cli/train_command.h"
 
 #include <CLI/CLI.hpp>
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <ostream>
 
 #include "experiments/cli/arguments.h"
+#include "experiments/cli/stop_on_interrupt.h"
 #include "experiments/experiment_config.h"
 #include "experiments/run_folder.h"
 #include "experiments/training_run.h"
@@ -22,36 +21,6 @@
 namespace nsr::cli {
 
 namespace {
-
-// ---------------------------------------------------------------------------------------------
-// Ctrl-C
-// ---------------------------------------------------------------------------------------------
-
-// Set by SIGINT (and SIGTERM) while a run is going on.
-std::atomic<bool> g_stop_requested{false};
-
-extern "C" void request_stop(int) { g_stop_requested.store(true); }
-
-// Installs the stop handler for its lifetime and restores the previous one after.
-class StopOnInterrupt {
- public:
-  StopOnInterrupt() {
-    g_stop_requested.store(false);
-    struct sigaction action {};
-    action.sa_handler = request_stop;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &previous_interrupt_);
-    sigaction(SIGTERM, &action, &previous_terminate_);
-  }
-  ~StopOnInterrupt() {
-    sigaction(SIGINT, &previous_interrupt_, nullptr);
-    sigaction(SIGTERM, &previous_terminate_, nullptr);
-  }
-
- private:
-  struct sigaction previous_interrupt_ {};
-  struct sigaction previous_terminate_ {};
-};
 
 // ---------------------------------------------------------------------------------------------
 // Display
@@ -165,7 +134,7 @@ int run_train_command(const TrainArguments& args, std::ostream& out, std::ostrea
 
   StopOnInterrupt stop_on_interrupt;
   const std::int64_t first_cycle = run.trainer().cycles_done();
-  const bool finished = run.run(g_stop_requested, [&](const experiments::RunProgress& p) {
+  const bool finished = run.run(StopOnInterrupt::requested(), [&](const experiments::RunProgress& p) {
     if (!show) return;
     if (args.interactive) {
       out << progress_bar(p, first_cycle) << std::flush;
