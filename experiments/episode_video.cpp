@@ -14,6 +14,7 @@
 #include "render/image.h"
 #include "render/scene_renderer.h"
 #include "render/video_encoder.h"
+#include "rl/reset_with_rejection.h"
 #include "sim/fetch_env.h"
 
 namespace nsr::experiments {
@@ -68,10 +69,8 @@ double render_episode_frames(sim::FetchEnv& env, const VideoPolicy& policy, int 
 
   int successes = 0;
   for (int e = 0; e < episodes; ++e) {
-    const rl::GoalObservation* observation = &env.reset(seed + std::uint64_t(e));
-    if (reset_rejection)
-      while ((observation->achieved_goal - observation->desired_goal).norm() <= *reset_rejection)
-        observation = &env.reset();
+    const rl::GoalObservation* observation =
+        &rl::reset_with_rejection(env, seed + std::uint64_t(e), reset_rejection);
     if (on_reset) on_reset();
     frame.episode = e;
     frame.step = 0;

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "rl/reset_with_rejection.h"
+
 namespace nsr::rl {
 
 TrainingWorker::TrainingWorker(std::unique_ptr<GoalEnv> env, int local_index, int global_index,
@@ -37,13 +39,7 @@ TrainingWorker::TrainingWorker(std::unique_ptr<GoalEnv> env, int local_index, in
 
 void TrainingWorker::begin_episode(const TrainerSettings& settings,
                                    std::optional<std::uint64_t> seed) {
-  observation_ = &env_->reset(seed);
-  if (settings.reset_rejection_threshold) {
-    // The NSR rule: an episode must not start (almost) solved.
-    while ((observation_->achieved_goal - observation_->desired_goal).norm() <=
-           *settings.reset_rejection_threshold)
-      observation_ = &env_->reset();
-  }
+  observation_ = &reset_with_rejection(*env_, seed, settings.reset_rejection_threshold);
   episode_.observations.col(0) = observation_->observation.cast<float>();
   episode_.achieved_goals.col(0) = observation_->achieved_goal.cast<float>();
   episode_.desired_goal = observation_->desired_goal.cast<float>();

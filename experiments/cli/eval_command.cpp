@@ -9,6 +9,7 @@
 #include "experiments/cli/arguments.h"
 #include "experiments/experiment_config.h"
 #include "experiments/trained_policy.h"
+#include "rl/reset_with_rejection.h"
 #include "sim/fetch_env.h"
 
 namespace nsr::cli {
@@ -34,11 +35,8 @@ int run_eval_command(const EvalArguments& args, std::ostream& out) {
   Eigen::VectorXd action(env->spec().action_size);
   int successes = 0;
   for (int e = 0; e < episodes; ++e) {
-    const rl::GoalObservation* observation = &env->reset(std::uint64_t(seed + e));
-    if (config.reset_rejection)
-      while ((observation->achieved_goal - observation->desired_goal).norm() <=
-             *config.reset_rejection)
-        observation = &env->reset();
+    const rl::GoalObservation* observation =
+        &rl::reset_with_rejection(*env, std::uint64_t(seed + e), config.reset_rejection);
     double success = 0.0;
     for (int t = 0; t < env->spec().max_episode_steps; ++t) {
       trainer.act(*observation, action);
