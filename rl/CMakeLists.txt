@@ -9,7 +9,8 @@ target_compile_features(nsr_goal_env INTERFACE cxx_std_20)
 
 file(GLOB NSR_RL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 set(NSR_RL_MPI_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/mpi_session.cpp"
-                       "${CMAKE_CURRENT_SOURCE_DIR}/mpi_reducer.cpp")
+                       "${CMAKE_CURRENT_SOURCE_DIR}/mpi_reducer.cpp"
+                       "${CMAKE_CURRENT_SOURCE_DIR}/mpi_error.cpp")
 list(REMOVE_ITEM NSR_RL_SOURCES ${NSR_RL_MPI_SOURCES})
 add_library(nsr_rl STATIC ${NSR_RL_SOURCES})
 target_include_directories(nsr_rl PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>")

@@ -5,20 +5,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "rl/mpi_error.h"
+
 namespace nsr::rl {
 
 namespace {
 
-// Throws std::runtime_error naming `call` and MPI's message unless `code` is MPI_SUCCESS.
-void check(int code, const char* call) {
-  if (code == MPI_SUCCESS) return;
-  char message[MPI_MAX_ERROR_STRING] = {};
-  int length = 0;
-  if (MPI_Error_string(code, message, &length) != MPI_SUCCESS) length = 0;
-  throw std::runtime_error(std::string("MpiSession: ") + call + " failed (error " +
-                           std::to_string(code) + (length > 0 ? ": " : "") +
-                           std::string(message, std::size_t(length)) + ")");
-}
+// MPI's error check, as this class's.
+void check(int code, const char* call) { check_mpi(code, "MpiSession", call); }
 
 }  // namespace
 
