@@ -69,8 +69,8 @@ fs::path data_directory() {
   throw std::runtime_error(
       "cannot find nsr-bullet's data (robots/fetch.urdf): not in $" +
       std::string(kDataDirectoryVariable) + " (unset), not in a share/nsr-bullet above " +
-      (code.empty() ? std::string("the program") : code.string()) +
-      ", not in the source tree " + source.string() + "; set " + kDataDirectoryVariable +
+      (code.empty() ? std::string("the program") : code.string()) + ", not in the source tree " +
+      source.string() + "; set " + kDataDirectoryVariable +
       " to the data folder (installed: <prefix>/share/nsr-bullet)");
 }
 

@@ -192,6 +192,217 @@ std::string config_note(const experiments::SweepPoint& point) {
   }
 }
 
+// ---------------------------------------------------------------------------------------------
+// The sweep's runs, as child processes
+// ---------------------------------------------------------------------------------------------
+
+// The grid of a sweep's command line, checked whole before anything runs.
+struct SweepPlan {
+  std::string config_path;                      // CONFIG
+  std::vector<experiments::SweepPoint> points;  // every run of the grid
+  std::size_t seed_count = 0;                   // seeds per setting
+};
+
+// The plan of `args`; throws UsageError for a bad command line, grid or seed spec.
+SweepPlan plan_from_arguments(const SweepArguments& args) {
+  if (args.positional.empty())
+    throw UsageError("a config file is needed (nsr sweep CONFIG --seeds SPEC)");
+  SweepPlan plan;
+  plan.config_path = args.positional.front();
+  const std::vector<std::string> common_overrides(args.positional.begin() + 1,
+                                                  args.positional.end());
+  for (const std::string& text : common_overrides)
+    if (text.find('=') == std::string::npos)
+      throw UsageError("expected key=value overrides after CONFIG, got '" + text + "'");
+  if (args.seeds.empty()) throw UsageError("--seeds is needed (e.g. --seeds 1-5)");
+  if (args.jobs < 1)
+    throw UsageError("--jobs: expected at least 1, got " + std::to_string(args.jobs));
+  try {
+    const std::vector<std::uint64_t> seeds = experiments::parse_seed_spec(args.seeds);
+    plan.seed_count = seeds.size();
+    std::vector<experiments::SweepSetting> settings;
+    for (const std::string& text : args.settings)
+      settings.push_back(experiments::parse_sweep_setting(text));
+    plan.points = experiments::plan_sweep(plan.config_path, seeds, settings, common_overrides);
+  } catch (const experiments::SweepError& e) {
+    throw UsageError(e.what());
+  }
+  return plan;
+}
+
+// Runs this process's share of a plan, `jobs` at a time: skips the finished runs, prepares each
+// other run's folder for its state (new, restart, stale, resume), starts it, reports its end,
+// and on Ctrl-C passes SIGINT on to the running ones and waits for them.
+class SweepScheduler {
+ public:
+  SweepScheduler(const SweepPlan& plan, std::vector<const experiments::SweepPoint*> mine,
+                 std::string program, int jobs, std::string prefix, std::ostream& out)
+      : plan_(plan),
+        mine_(std::move(mine)),
+        program_(std::move(program)),
+        environment_(child_environment()),
+        jobs_(jobs),
+        prefix_(std::move(prefix)),
+        out_(out) {}
+
+  // Runs the share to its end (or to a stop); returns whether Ctrl-C stopped it.
+  bool run();
+  // How the runs ended, and how many were never started (after a stop).
+  const SweepCounts& counts() const { return counts_; }
+  std::size_t not_started() const { return mine_.size() - next_; }
+
+  // One line of the sweep's output (with the MPI rank's prefix).
+  void say(const std::string& line) const { out_ << prefix_ << line << '\n' << std::flush; }
+
+ private:
+  // "[3/12] ": the run's place in the whole grid.
+  std::string tag(const experiments::SweepPoint& point) const {
+    return "[" + std::to_string(point.index + 1) + "/" + std::to_string(plan_.points.size()) + "] ";
+  }
+  // Reports `point` as failed for `why`.
+  void fail(const experiments::SweepPoint& point, const std::string& why);
+  // Prepares the folder of `point` for `state` and starts its run (a failure is reported).
+  void launch(const experiments::SweepPoint& point, experiments::RunState state);
+  // Reports the end of `child` with wait status `status`.
+  void report_end(const RunningChild& child, int status);
+  // Starts runs while there are free slots (finished runs are skipped without one).
+  void start_runs();
+  // Reaps the runs that ended; returns whether any did.
+  bool collect_ended_runs();
+
+  const SweepPlan& plan_;                             // the whole grid
+  std::vector<const experiments::SweepPoint*> mine_;  // this process's share, in order
+  std::string program_;                               // the runs' nsr
+  std::vector<std::string> environment_;              // the runs' environment
+  const std::string& simulator_ = sim::default_simulator_fingerprint();  // this build's
+  int jobs_;                                                             // runs at a time
+  std::string prefix_;                 // "rank r: " of an MPI share, else ""
+  std::ostream& out_;                  // the sweep's output
+  SweepCounts counts_;                 // how the runs ended
+  std::vector<RunningChild> running_;  // the runs going on
+  std::size_t next_ = 0;               // the next run of mine_ to start
+};
+
+void SweepScheduler::fail(const experiments::SweepPoint& point, const std::string& why) {
+  say(tag(point) + "failed    " + point.folder.string() + " (" + why + ")");
+  ++counts_.failed;
+  counts_.failed_folders.push_back(point.folder.string());
+}
+
+void SweepScheduler::launch(const experiments::SweepPoint& point, experiments::RunState state) {
+  const experiments::RunFolder folder(point.folder);
+  std::string verb = "started   ";
+  std::string detail;
+  try {
+    if (state == experiments::RunState::kRestart) {
+      experiments::clear_run_folder(folder, {kSweepLogName});
+      verb = "restarted ";
+      detail = " (it had no checkpoint: its old files were removed)";
+    } else if (state == experiments::RunState::kStale) {
+      const std::string recorded = folder.recorded_simulator();
+      const std::filesystem::path aside = experiments::stale_folder_path(folder);
+      std::filesystem::rename(folder.path(), aside);
+      verb = "restarted ";
+      detail =
+          " (made with another simulator build, " + recorded + ": moved to " + aside.string() + ")";
+    } else if (state == experiments::RunState::kResume) {
+      verb = "resumed   ";
+      detail = " (from its checkpoint" + config_note(point) + ")";
+    }
+    std::error_code error;
+    std::filesystem::create_directories(folder.path(), error);
+    if (error)
+      throw std::runtime_error(folder.path().string() + ": cannot create: " + error.message());
+    const std::vector<std::string> arguments =
+        experiments::train_command_line(plan_.config_path, point, state);
+    const std::string header = "=== " + now_text() + " nsr sweep (pid " +
+                               std::to_string(::getpid()) + "): nsr " + shell_words(arguments);
+    const pid_t pid =
+        start_child(program_, arguments, environment_, folder.path() / kSweepLogName, header);
+    running_.push_back(RunningChild{pid, &point, Clock::now()});
+    say(tag(point) + verb + point.folder.string() + detail);
+  } catch (const std::exception& e) {
+    fail(point, e.what());
+  }
+}
+
+void SweepScheduler::report_end(const RunningChild& child, int status) {
+  const experiments::SweepPoint& point = *child.point;
+  const std::string log = (point.folder / kSweepLogName).string();
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
+      experiments::RunFolder(point.folder).finished()) {
+    say(tag(point) + "finished  " + point.folder.string() + " in " + elapsed_text(child.start));
+    ++counts_.finished;
+  } else if ((WIFEXITED(status) && WEXITSTATUS(status) == kInterruptedExitCode) ||
+             (WIFSIGNALED(status) && WTERMSIG(status) == SIGINT)) {
+    say(tag(point) + "stopped   " + point.folder.string() + " after " + elapsed_text(child.start) +
+        " (run the sweep again to continue)");
+    ++counts_.stopped;
+  } else if (WIFEXITED(status)) {
+    fail(point, WEXITSTATUS(status) == 0
+                    ? "it exited without its finished marker; see " + log
+                    : "exit code " + std::to_string(WEXITSTATUS(status)) + "; see " + log);
+  } else {
+    const int signal_number = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+    fail(point, "killed by signal " + std::to_string(signal_number) + " (" +
+                    (signal_number ? ::strsignal(signal_number) : "unknown") + "); see " + log);
+  }
+}
+
+void SweepScheduler::start_runs() {
+  while (next_ < mine_.size()) {
+    const experiments::SweepPoint& point = *mine_[next_];
+    const experiments::RunState state =
+        experiments::run_state(experiments::RunFolder(point.folder), simulator_);
+    if (state == experiments::RunState::kFinished) {
+      say(tag(point) + "skipped   " + point.folder.string() + " (finished" + config_note(point) +
+          ")");
+      ++counts_.skipped;
+      ++next_;
+      continue;
+    }
+    if (running_.size() >= std::size_t(jobs_)) break;
+    launch(point, state);
+    ++next_;
+  }
+}
+
+bool SweepScheduler::collect_ended_runs() {
+  bool any_ended = false;
+  for (std::size_t i = 0; i < running_.size();) {
+    int status = 0;
+    const pid_t ended = ::waitpid(running_[i].pid, &status, WNOHANG);
+    if (ended == running_[i].pid || (ended < 0 && errno == ECHILD)) {
+      if (ended < 0) status = 0xff00;  // lost (reaped elsewhere): reported as exit code 255
+      report_end(running_[i], status);
+      running_.erase(running_.begin() + std::ptrdiff_t(i));
+      any_ended = true;
+    } else {
+      ++i;
+    }
+  }
+  return any_ended;
+}
+
+bool SweepScheduler::run() {
+  StopOnInterrupt stop_on_interrupt;
+  bool stop_passed_on = false;
+  while (true) {
+    const bool stopping = StopOnInterrupt::requested().load();
+    if (stopping && !stop_passed_on) {
+      stop_passed_on = true;
+      if (!running_.empty())
+        say("nsr sweep: stopping: passing Ctrl-C on to " + std::to_string(running_.size()) +
+            " run" + (running_.size() == 1 ? "" : "s") + ", waiting for their checkpoints");
+      for (const RunningChild& child : running_) ::kill(child.pid, SIGINT);
+    }
+    if (!stopping) start_runs();
+    if (running_.empty() && (stopping || next_ >= mine_.size())) break;
+    if (!collect_ended_runs()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return stop_passed_on;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -219,187 +430,45 @@ CLI::App* add_sweep_command(CLI::App& app, SweepArguments& args) {
 }
 
 int run_sweep_command(const SweepArguments& args, std::ostream& out, std::ostream& err) {
-  // The command line.
-  if (args.positional.empty())
-    throw UsageError("a config file is needed (nsr sweep CONFIG --seeds SPEC)");
-  const std::string config_path = args.positional.front();
-  const std::vector<std::string> common_overrides(args.positional.begin() + 1,
-                                                  args.positional.end());
-  for (const std::string& text : common_overrides)
-    if (text.find('=') == std::string::npos)
-      throw UsageError("expected key=value overrides after CONFIG, got '" + text + "'");
-  if (args.seeds.empty()) throw UsageError("--seeds is needed (e.g. --seeds 1-5)");
-  if (args.jobs < 1)
-    throw UsageError("--jobs: expected at least 1, got " + std::to_string(args.jobs));
-
   // The grid, all of it checked before anything runs.
-  std::vector<experiments::SweepPoint> points;
-  std::size_t seed_count = 0;
-  try {
-    const std::vector<std::uint64_t> seeds = experiments::parse_seed_spec(args.seeds);
-    seed_count = seeds.size();
-    std::vector<experiments::SweepSetting> settings;
-    for (const std::string& text : args.settings)
-      settings.push_back(experiments::parse_sweep_setting(text));
-    points = experiments::plan_sweep(config_path, seeds, settings, common_overrides);
-  } catch (const experiments::SweepError& e) {
-    throw UsageError(e.what());
-  }
+  const SweepPlan plan = plan_from_arguments(args);
   const experiments::ProcessShare share = experiments::process_share_from_environment();
   const std::string program = args.program.empty() ? "/proc/self/exe" : args.program;
-  // The simulator the runs are made with (this build's: the runs' program is this one).
-  const std::string& simulator = sim::default_simulator_fingerprint();
   if (::access(program.c_str(), X_OK) != 0)
     throw std::runtime_error("cannot run " + program + ": " + std::strerror(errno));
-  const std::vector<std::string> environment = child_environment();
 
   // This process's share of the grid.
   std::vector<const experiments::SweepPoint*> mine;
-  for (const experiments::SweepPoint& point : points)
+  for (const experiments::SweepPoint& point : plan.points)
     if (experiments::is_in_share(point.index, share)) mine.push_back(&point);
-  const std::string prefix = share.size > 1 ? "rank " + std::to_string(share.rank) + ": " : "";
-  const auto say = [&](const std::string& line) { out << prefix << line << '\n' << std::flush; };
-  const auto tag = [&](const experiments::SweepPoint& point) {
-    return "[" + std::to_string(point.index + 1) + "/" + std::to_string(points.size()) + "] ";
-  };
+  SweepScheduler scheduler(plan, mine, program, args.jobs,
+                           share.size > 1 ? "rank " + std::to_string(share.rank) + ": " : "", out);
   {
-    const std::size_t combinations = points.size() / seed_count;
-    std::string line =
-        "nsr sweep: " + std::to_string(points.size()) + " run" + (points.size() == 1 ? "" : "s") +
-        " (" + std::to_string(seed_count) + " seed" + (seed_count == 1 ? "" : "s") + " x " +
-        std::to_string(combinations) + " setting" + (combinations == 1 ? "" : "s") + ")";
+    const std::size_t runs = plan.points.size();
+    const std::size_t combinations = runs / plan.seed_count;
+    std::string line = "nsr sweep: " + std::to_string(runs) + " run" + (runs == 1 ? "" : "s") +
+                       " (" + std::to_string(plan.seed_count) + " seed" +
+                       (plan.seed_count == 1 ? "" : "s") + " x " + std::to_string(combinations) +
+                       " setting" + (combinations == 1 ? "" : "s") + ")";
     if (share.size > 1)
       line += ", " + std::to_string(mine.size()) + " of them on rank " +
               std::to_string(share.rank) + " of " + std::to_string(share.size);
-    say(line + ", " + std::to_string(args.jobs) + " at a time");
+    scheduler.say(line + ", " + std::to_string(args.jobs) + " at a time");
   }
 
   const Clock::time_point sweep_start = Clock::now();
-  SweepCounts counts;
-  std::vector<RunningChild> running;
-  // Reports `point` as failed for `why`.
-  const auto fail = [&](const experiments::SweepPoint& point, const std::string& why) {
-    say(tag(point) + "failed    " + point.folder.string() + " (" + why + ")");
-    ++counts.failed;
-    counts.failed_folders.push_back(point.folder.string());
-  };
-  // Prepares the folder of `point` for `state` and starts its run (a failure is reported).
-  const auto launch = [&](const experiments::SweepPoint& point, experiments::RunState state) {
-    const experiments::RunFolder folder(point.folder);
-    std::string verb = "started   ";
-    std::string detail;
-    try {
-      if (state == experiments::RunState::kRestart) {
-        experiments::clear_run_folder(folder, {kSweepLogName});
-        verb = "restarted ";
-        detail = " (it had no checkpoint: its old files were removed)";
-      } else if (state == experiments::RunState::kStale) {
-        const std::string recorded = folder.recorded_simulator();
-        const std::filesystem::path aside = experiments::stale_folder_path(folder);
-        std::filesystem::rename(folder.path(), aside);
-        verb = "restarted ";
-        detail = " (made with another simulator build, " + recorded + ": moved to " +
-                 aside.string() + ")";
-      } else if (state == experiments::RunState::kResume) {
-        verb = "resumed   ";
-        detail = " (from its checkpoint" + config_note(point) + ")";
-      }
-      std::error_code error;
-      std::filesystem::create_directories(folder.path(), error);
-      if (error)
-        throw std::runtime_error(folder.path().string() + ": cannot create: " + error.message());
-      const std::vector<std::string> arguments =
-          experiments::train_command_line(config_path, point, state);
-      const std::string header = "=== " + now_text() + " nsr sweep (pid " +
-                                 std::to_string(::getpid()) + "): nsr " + shell_words(arguments);
-      const pid_t pid =
-          start_child(program, arguments, environment, folder.path() / kSweepLogName, header);
-      running.push_back(RunningChild{pid, &point, Clock::now()});
-      say(tag(point) + verb + point.folder.string() + detail);
-    } catch (const std::exception& e) {
-      fail(point, e.what());
-    }
-  };
-  // Reports the end of `child` with wait status `status`.
-  const auto report_end = [&](const RunningChild& child, int status) {
-    const experiments::SweepPoint& point = *child.point;
-    const std::string log = (point.folder / kSweepLogName).string();
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
-        experiments::RunFolder(point.folder).finished()) {
-      say(tag(point) + "finished  " + point.folder.string() + " in " + elapsed_text(child.start));
-      ++counts.finished;
-    } else if ((WIFEXITED(status) && WEXITSTATUS(status) == kInterruptedExitCode) ||
-               (WIFSIGNALED(status) && WTERMSIG(status) == SIGINT)) {
-      say(tag(point) + "stopped   " + point.folder.string() + " after " +
-          elapsed_text(child.start) + " (run the sweep again to continue)");
-      ++counts.stopped;
-    } else if (WIFEXITED(status)) {
-      fail(point, WEXITSTATUS(status) == 0
-                      ? "it exited without its finished marker; see " + log
-                      : "exit code " + std::to_string(WEXITSTATUS(status)) + "; see " + log);
-    } else {
-      const int signal_number = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-      fail(point, "killed by signal " + std::to_string(signal_number) + " (" +
-                      (signal_number ? ::strsignal(signal_number) : "unknown") + "); see " + log);
-    }
-  };
-
-  StopOnInterrupt stop_on_interrupt;
-  bool stop_passed_on = false;
-  std::size_t next = 0;
-  while (true) {
-    const bool stopping = StopOnInterrupt::requested().load();
-    if (stopping && !stop_passed_on) {
-      stop_passed_on = true;
-      if (!running.empty())
-        say("nsr sweep: stopping: passing Ctrl-C on to " + std::to_string(running.size()) + " run" +
-            (running.size() == 1 ? "" : "s") + ", waiting for their checkpoints");
-      for (const RunningChild& child : running) ::kill(child.pid, SIGINT);
-    }
-    // Start runs while there are free slots (finished runs are skipped without one).
-    while (!stopping && next < mine.size()) {
-      const experiments::SweepPoint& point = *mine[next];
-      const experiments::RunState state =
-          experiments::run_state(experiments::RunFolder(point.folder), simulator);
-      if (state == experiments::RunState::kFinished) {
-        say(tag(point) + "skipped   " + point.folder.string() + " (finished" + config_note(point) +
-            ")");
-        ++counts.skipped;
-        ++next;
-        continue;
-      }
-      if (running.size() >= std::size_t(args.jobs)) break;
-      launch(point, state);
-      ++next;
-    }
-    if (running.empty() && (stopping || next >= mine.size())) break;
-    // Collect the runs that ended.
-    bool any_ended = false;
-    for (std::size_t i = 0; i < running.size();) {
-      int status = 0;
-      const pid_t ended = ::waitpid(running[i].pid, &status, WNOHANG);
-      if (ended == running[i].pid || (ended < 0 && errno == ECHILD)) {
-        if (ended < 0) status = 0xff00;  // lost (reaped elsewhere): reported as exit code 255
-        report_end(running[i], status);
-        running.erase(running.begin() + std::ptrdiff_t(i));
-        any_ended = true;
-      } else {
-        ++i;
-      }
-    }
-    if (!any_ended) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
+  const bool interrupted = scheduler.run();
 
   // The summary.
-  const bool interrupted = stop_passed_on;
-  const std::size_t not_started = mine.size() - next;
+  const SweepCounts& counts = scheduler.counts();
   std::string summary = "nsr sweep: " + std::to_string(mine.size()) + " run" +
                         (mine.size() == 1 ? "" : "s") + ": " + std::to_string(counts.finished) +
                         " finished, " + std::to_string(counts.skipped) + " skipped, " +
                         std::to_string(counts.failed) + " failed";
   if (counts.stopped > 0) summary += ", " + std::to_string(counts.stopped) + " stopped";
-  if (not_started > 0) summary += ", " + std::to_string(not_started) + " not started";
-  say(summary + " in " + elapsed_text(sweep_start));
+  if (scheduler.not_started() > 0)
+    summary += ", " + std::to_string(scheduler.not_started()) + " not started";
+  scheduler.say(summary + " in " + elapsed_text(sweep_start));
   if (counts.failed > 0)
     err << "nsr sweep: error: " << counts.failed << " run" << (counts.failed == 1 ? "" : "s")
         << " failed: " << listed(counts.failed_folders) << " (see sweep.log in "

@@ -66,10 +66,11 @@ TEST(CpuCheckTest, ProgramOnACpuWithoutAnExtensionOfItsBuildSaysSoAndExits2) {
   const fs::path output = folder / "output.txt";
   setenv("NSR_TEST_HIDE_CPU_FEATURE", widest, 1);
   // A command that would write a run folder, were it to start.
-  const pid_t pid = test_support::start_process(
-      NSR_PROGRAM, {"train", NSR_PROJECT_DIR "/experiments/quickstart.yaml",
-                    "runs_dir=" + (folder / "runs").string()},
-      output);
+  const pid_t pid =
+      test_support::start_process(NSR_PROGRAM,
+                                  {"train", NSR_PROJECT_DIR "/experiments/quickstart.yaml",
+                                   "runs_dir=" + (folder / "runs").string()},
+                                  output);
   unsetenv("NSR_TEST_HIDE_CPU_FEATURE");
   ASSERT_GT(pid, 0);
   int status = 0;
@@ -77,8 +78,7 @@ TEST(CpuCheckTest, ProgramOnACpuWithoutAnExtensionOfItsBuildSaysSoAndExits2) {
   ASSERT_TRUE(WIFEXITED(status)) << "signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 2);
   const std::string text = test_support::read_text(output);
-  EXPECT_EQ(text.rfind("nsr-bullet: this CPU lacks " + std::string(widest) + ", ", 0), 0u)
-      << text;
+  EXPECT_EQ(text.rfind("nsr-bullet: this CPU lacks " + std::string(widest) + ", ", 0), 0u) << text;
   EXPECT_EQ(text.find('\n'), text.size() - 1) << text;  // one line, nothing else
   EXPECT_FALSE(fs::exists(folder / "runs"));            // nothing ran
   fs::remove_all(folder);

@@ -70,8 +70,8 @@ TEST(ResetWithRejectionTest, ADistanceNoGoalClearsIsAnErrorAfterTheBound) {
     FAIL() << "no error";
   } catch (const std::runtime_error& error) {
     const std::string text = error.what();
-    EXPECT_EQ(text.rfind("reset rejection: 1000 resets in a row started with the goal within 1.0", 0),
-              0u)
+    EXPECT_EQ(
+        text.rfind("reset rejection: 1000 resets in a row started with the goal within 1.0", 0), 0u)
         << text;
     EXPECT_EQ(text.find('\n'), std::string::npos) << text;
   }
