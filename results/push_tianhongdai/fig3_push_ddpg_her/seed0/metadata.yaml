@@ -1,8 +1,8 @@
 # nsr-bullet run metadata
-git_commit: 1e0de7faa535c4ed766753725276e3bde565c07e
+git_commit: a0729d92f9045a0801713d20b0f5f9adcc7ad09b
 git_dirty: false
-simulator: "ed5a7c4ddb09dc49"
-started: 2026-12-21T15:29:04+0000
+simulator: "030f2cb8375e5896"
+started: 2026-12-25T08:15:20+0000
 host: vm
 cpu: "AMD EPYC"
 cpu_count: 2
