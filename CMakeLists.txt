@@ -54,6 +54,44 @@ if(NSR_BUILD_PYTHON)
 endif()
 option(NSR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
+# Sanitizer builds (scripts/run_sanitizer_tests.sh, docs/reliability.md "Sanitizers"):
+# "address" is AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer, undefined
+# behaviour fatal; "thread" is ThreadSanitizer. Every target, tests and programs included.
+set(NSR_SANITIZE "" CACHE STRING "Sanitizers to build with: address (ASan+UBSan), thread (TSan) or empty")
+set_property(CACHE NSR_SANITIZE PROPERTY STRINGS "" address thread)
+if(NSR_SANITIZE STREQUAL "address")
+  set(NSR_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+elseif(NSR_SANITIZE STREQUAL "thread")
+  set(NSR_SANITIZER_FLAGS -fsanitize=thread)
+elseif(NOT NSR_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "NSR_SANITIZE=${NSR_SANITIZE}: use address, thread or leave it empty")
+endif()
+if(NSR_SANITIZER_FLAGS)
+  add_compile_options(${NSR_SANITIZER_FLAGS} -fno-omit-frame-pointer)
+  add_link_options(${NSR_SANITIZER_FLAGS})
+  # With the sanitizers' instrumentation GCC 12 reports the same false warnings inside its
+  # AVX-512 headers (avx512fintrin.h, `__Y` of _mm512_undefined_ps) as -Wuninitialized.
+  if(NOT NSR_ARCH MATCHES "^x86-64(-v2)?$" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-uninitialized)
+  endif()
+endif()
+
+# libFuzzer harnesses of the file and option parsers (fuzz/, scripts/fuzz.sh; docs/reliability.md
+# "Fuzzing"): clang only, in a tree of their own (build-fuzz/). Every library is built with the
+# fuzzer's coverage instrumentation and ASan+UBSan (undefined behaviour fatal).
+option(NSR_BUILD_FUZZERS "Build the libFuzzer harnesses of fuzz/ (clang, ASan+UBSan)" OFF)
+if(NSR_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "NSR_BUILD_FUZZERS needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  if(NOT NSR_SANITIZE STREQUAL "")
+    message(FATAL_ERROR "NSR_BUILD_FUZZERS brings its own sanitizers: leave NSR_SANITIZE empty")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Where the robot description and meshes live; compiled into the binaries as the default.
 set(NSR_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}" CACHE PATH "Folder holding robots/ and meshes/")
 
@@ -95,4 +133,8 @@ endif()
 if(NSR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+if(NSR_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -2,8 +2,11 @@
 
 #include "experiments/atomic_output_file.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 #include <system_error>
 
@@ -18,7 +21,7 @@ AtomicOutputFile::AtomicOutputFile(const std::string& target) : target_(target) 
   temporary_ = target_;
   temporary_ += ".tmp-" + std::to_string(::getpid());
   stream_.open(temporary_, std::ios::binary | std::ios::trunc);
-  if (!stream_) throw std::runtime_error("cannot write '" + target + "'");
+  if (!stream_) throw std::runtime_error("cannot write '" + target + "': " + std::strerror(errno));
 }
 
 AtomicOutputFile::~AtomicOutputFile() {
@@ -31,10 +34,22 @@ AtomicOutputFile::~AtomicOutputFile() {
 void AtomicOutputFile::commit() {
   stream_.flush();
   const bool written = stream_.good();
+  const int write_error = errno;  // of the failed write, if one failed
   stream_.close();
   if (!written || stream_.fail()) {
-    throw std::runtime_error("cannot write '" + target_.string() + "': write failed");
+    throw std::runtime_error("cannot write '" + target_.string() +
+                             "': write failed: " + std::strerror(written ? errno : write_error));
   }
+  // Onto the disk before the rename, so that the target is the old file or the complete new one
+  // even after a power loss (a killed process needs only the rename).
+  const int descriptor = ::open(temporary_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (descriptor < 0 || ::fsync(descriptor) != 0) {
+    const int error = errno;
+    if (descriptor >= 0) ::close(descriptor);
+    throw std::runtime_error("cannot write '" + target_.string() +
+                             "': cannot sync it: " + std::strerror(error));
+  }
+  ::close(descriptor);
   std::error_code ec;
   std::filesystem::rename(temporary_, target_, ec);
   if (ec) throw std::runtime_error("cannot write '" + target_.string() + "': " + ec.message());

@@ -25,6 +25,8 @@ class AtomicOutputFile {
   // The temporary file's name, for a writer that opens files by name (the video encoder): what
   // it leaves there, even a file renamed over it, is what commit() renames to the target.
   const std::filesystem::path& temporary_path() const { return temporary_; }
+  // The file it produces.
+  const std::filesystem::path& target_path() const { return target_; }
   // Flushes and closes the temporary file and renames it over the target. Throws
   // std::runtime_error naming the target when writing or renaming failed.
   void commit();

@@ -101,20 +101,33 @@ double record_episode_video(sim::FetchEnv& env, const VideoPolicy& policy, int e
   // remove their ".partial" files, then the files their temporaries.
   std::vector<std::unique_ptr<AtomicOutputFile>> files;
   std::vector<std::unique_ptr<render::VideoEncoder>> encoders;
-  for (const std::string& file : camera_video_paths(path, settings.cameras)) {
-    files.push_back(std::make_unique<AtomicOutputFile>(file));
-    encoders.push_back(std::make_unique<render::VideoEncoder>(
-        files.back()->temporary_path().string(), settings.width, settings.height, settings.fps));
+  try {
+    for (const std::string& file : camera_video_paths(path, settings.cameras)) {
+      files.push_back(std::make_unique<AtomicOutputFile>(file));
+      encoders.push_back(std::make_unique<render::VideoEncoder>(
+          files.back()->temporary_path().string(), settings.width, settings.height, settings.fps));
+    }
+    const double success = render_episode_frames(
+        env, policy, episodes, seed, reset_rejection, settings,
+        [&](const VideoFrame& frame, const render::Image& image) {
+          encoders[frame.camera_index]->add_frame(image);
+        },
+        on_reset);
+    for (const auto& encoder : encoders) encoder->finish();
+    for (const auto& file : files) file->commit();
+    return success;
+  } catch (const std::runtime_error& error) {
+    // The encoders write (and name) the temporary files: name the videos instead.
+    std::string message = error.what();
+    for (const auto& file : files) {
+      const std::string temporary = file->temporary_path().string();
+      const std::string target = file->target_path().string();
+      for (std::size_t at = message.find(temporary); at != std::string::npos;
+           at = message.find(temporary, at + target.size()))
+        message.replace(at, temporary.size(), target);
+    }
+    throw std::runtime_error(message);
   }
-  const double success = render_episode_frames(
-      env, policy, episodes, seed, reset_rejection, settings,
-      [&](const VideoFrame& frame, const render::Image& image) {
-        encoders[frame.camera_index]->add_frame(image);
-      },
-      on_reset);
-  for (const auto& encoder : encoders) encoder->finish();
-  for (const auto& file : files) file->commit();
-  return success;
 }
 
 }  // namespace nsr::experiments

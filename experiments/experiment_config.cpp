@@ -3,6 +3,7 @@
 
 #include "experiments/experiment_config.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -601,6 +602,48 @@ std::filesystem::path canonical_path(const std::string& path) {
   return canonical;
 }
 
+// Where the documents of a YAML text start, from the parser's events.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  // One document: where it starts and where its root node is.
+  struct Document {
+    YAML::Mark start;  // its start (its "---", or its first token)
+    YAML::Mark root;   // its root node
+  };
+  std::vector<Document> documents;  // in text order
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    documents.push_back({mark, mark});
+    root_pending_ = true;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node_at(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node_at(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node_at(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node_at(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node_at(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  // Records `mark` as the current document's root when it is its first node.
+  void node_at(const YAML::Mark& mark) {
+    if (!root_pending_) return;
+    documents.back().root = mark;
+    root_pending_ = false;
+  }
+  bool root_pending_ = false;  // the current document's root node is still to come
+};
+
 // The YAML document of `path` (null when the file is empty). Throws ConfigError on a file that
 // cannot be read, is not YAML, or holds more than one document.
 YAML::Node read_document(const std::string& path, const std::string& included_at) {
@@ -609,23 +652,38 @@ YAML::Node read_document(const std::string& path, const std::string& included_at
                           : key_message(included_at, "base", "cannot open '" + path + "'");
   std::error_code error;
   if (std::filesystem::is_directory(path, error)) throw ConfigError(cannot_open);
+  // Not a device or a pipe: `base: /dev/zero` read without end (found with the fuzz harness).
+  const auto status = std::filesystem::status(path, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw ConfigError(cannot_open + " (not a regular file)");
   std::ifstream file(path, std::ios::binary);
   if (!file) throw ConfigError(cannot_open);
   std::ostringstream text;
   text << file.rdbuf();
   if (file.bad()) throw ConfigError(cannot_open);
 
-  std::vector<YAML::Node> documents;
+  // The documents, counted up to the second (not YAML::LoadAll: yaml-cpp 0.7's never returns
+  // on some malformed text such as ",", whose parser reports empty documents forever without
+  // moving on, jbeder/yaml-cpp#1040; found by fuzzing).
+  DocumentStarts starts;
+  YAML::Node document;
   try {
-    documents = YAML::LoadAll(text.str());
+    std::istringstream stream(text.str());
+    YAML::Parser parser(stream);
+    while (starts.documents.size() < 2 && parser.HandleNextDocument(starts)) {
+    }
+    if (starts.documents.size() == 1) document = YAML::Load(text.str());
   } catch (const YAML::Exception& e) {
     throw ConfigError(at(path, e.mark) + ": " + e.msg);
   }
-  if (documents.empty()) return YAML::Node();
-  if (documents.size() > 1)
-    throw ConfigError(at(path, documents[1].Mark()) +
+  if (starts.documents.size() > 1) {
+    const DocumentStarts::Document& second = starts.documents[1];
+    if (second.start.pos == starts.documents[0].start.pos)
+      throw ConfigError(at(path, second.start) + ": malformed YAML (no document can be read)");
+    throw ConfigError(at(path, second.root) +
                       ": more than one YAML document (a config is one map of keys)");
-  return documents.front();
+  }
+  return document;
 }
 
 // Reads `path` into `config`: its base first (recursively), then its own keys. `included_at`

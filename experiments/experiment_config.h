@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/printable_text.h"
 #include "rl/trainer_settings.h"
 
 namespace nsr::experiments {
@@ -19,7 +20,8 @@ namespace nsr::experiments {
 // "override 'K=V': ..." for a command-line override).
 class ConfigError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  // `what` with its control characters escaped (quoted values may hold them), so one line.
+  explicit ConfigError(const std::string& what) : std::runtime_error(sim::printable_text(what)) {}
 };
 
 // Every setting of a run. Defaults are the NSR reference protocol (spec sections 1-5) on

@@ -2,10 +2,13 @@
 
 #include "experiments/progress_log.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -13,6 +16,7 @@
 #include <system_error>
 
 #include "experiments/atomic_output_file.h"
+#include "sim/printable_text.h"
 
 namespace nsr::experiments {
 namespace {
@@ -80,7 +84,7 @@ class RowParser {
   void check_header(const Line& line) const {
     if (line.text != ProgressLog::header()) {
       throw std::runtime_error(location(line) + "not a progress.csv header: '" +
-                               std::string(line.text) + "' (expected '" + ProgressLog::header() +
+                               sim::printable_text(line.text) + "' (expected '" + ProgressLog::header() +
                                "')");
     }
   }
@@ -143,8 +147,8 @@ class RowParser {
   std::runtime_error bad_field(const Line& line, std::size_t column,
                                const std::string& expected) const {
     return std::runtime_error(location(line) + "column '" + ProgressLog::columns()[column] +
-                              "': '" + std::string(split_fields(line.text)[column]) + "' is not " +
-                              expected);
+                              "': '" + sim::printable_text(split_fields(line.text)[column]) +
+                              "' is not " + expected);
   }
 
   std::string path_;  // for messages
@@ -227,8 +231,15 @@ ProgressLog::ProgressLog(const std::filesystem::path& path, std::int64_t resume_
     }
   }
   write_file_atomically(path, content);
-  stream_.open(path, std::ios::binary | std::ios::app);
-  if (!stream_) throw std::runtime_error(path.string() + ": cannot open for appending");
+  descriptor_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (descriptor_ < 0)
+    throw std::runtime_error(path.string() +
+                             ": cannot open for appending: " + std::strerror(errno));
+  size_ = std::int64_t(content.size());
+}
+
+ProgressLog::~ProgressLog() {
+  if (descriptor_ >= 0) ::close(descriptor_);
 }
 
 void ProgressLog::append(const rl::CycleReport& report, std::int64_t global_cycle) {
@@ -237,9 +248,22 @@ void ProgressLog::append(const rl::CycleReport& report, std::int64_t global_cycl
                                 " appended after cycle " + std::to_string(last_cycle_));
   }
   const std::string line = format_row(row_of(report, global_cycle)) + "\n";
-  stream_.write(line.data(), std::streamsize(line.size()));  // one line at a time
-  stream_.flush();
-  if (!stream_) throw std::runtime_error(path_.string() + ": write failed");
+  // One write(2) per line (a row is far below the size the kernel writes in one piece); a
+  // short write goes on with the rest, a failed one cuts the file back to its old length.
+  std::size_t written = 0;
+  while (written < line.size()) {
+    const ssize_t result = ::write(descriptor_, line.data() + written, line.size() - written);
+    if (result < 0 && errno == EINTR) continue;
+    if (result <= 0) {
+      const int error = result < 0 ? errno : ENOSPC;
+      if (::ftruncate(descriptor_, off_t(size_)) != 0) {
+        // Nothing more to do: readers drop a partial last line.
+      }
+      throw std::runtime_error(path_.string() + ": cannot append a row: " + std::strerror(error));
+    }
+    written += std::size_t(result);
+  }
+  size_ += std::int64_t(line.size());
   ++rows_;
   last_cycle_ = global_cycle;
 }

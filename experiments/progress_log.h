@@ -14,8 +14,10 @@
 //   time_total_s, time_env_s, time_update_s                      seconds, %.3f
 // Numbers are written locale-independently ('.' decimal point).
 //
-// Crash safety and resume: every append writes one whole line and flushes, so a killed run
-// leaves complete lines plus at most one partial last line (no trailing newline). A resumed run
+// Crash safety and resume: every append writes one whole line with one write(2), so a killed
+// run leaves complete lines (at worst a partial last line, without its newline, which readers
+// ignore). An append that fails (a full disk, a file-size limit) cuts the file back to its
+// length before the append, so it never leaves a partial row behind. A resumed run
 // opens the log with the number of cycles its checkpoint holds, n: the header and exactly the
 // rows with cycle < n are kept (later rows were written after that checkpoint and will be
 // written again), a partial last line is dropped, and the file is rewritten atomically
@@ -73,12 +75,15 @@ class ProgressLog {
   // naming the file) when the file cannot be read or written, its header differs from
   // header(), or a kept row is malformed; std::invalid_argument when n < 0.
   ProgressLog(const std::filesystem::path& path, std::int64_t resume_after_cycles);
+  // Closes the file.
+  ~ProgressLog();
   ProgressLog(const ProgressLog&) = delete;
   ProgressLog& operator=(const ProgressLog&) = delete;
 
-  // Writes one row for `report`, with `global_cycle` as the cycle column (see above), and
-  // flushes. Throws std::invalid_argument when global_cycle is negative or not greater than
-  // the last row's, std::runtime_error (naming the file) when writing fails.
+  // Writes one row for `report`, with `global_cycle` as the cycle column (see above), straight
+  // to the file. Throws std::invalid_argument when global_cycle is negative or not greater than
+  // the last row's, std::runtime_error "FILE: cannot append a row: <strerror>" when writing
+  // fails (the file is then cut back to what it was before).
   void append(const rl::CycleReport& report, std::int64_t global_cycle);
 
   // The file.
@@ -98,7 +103,8 @@ class ProgressLog {
 
  private:
   std::filesystem::path path_;    // progress.csv
-  std::ofstream stream_;          // open for appending
+  int descriptor_ = -1;           // open for appending (O_APPEND)
+  std::int64_t size_ = 0;         // bytes in the file
   std::int64_t rows_ = 0;         // rows in the file
   std::int64_t last_cycle_ = -1;  // cycle of the last row (-1: none)
 };

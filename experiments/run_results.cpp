@@ -14,6 +14,8 @@
 #include <string_view>
 #include <system_error>
 
+#include "sim/printable_text.h"
+
 namespace nsr::experiments {
 namespace {
 
@@ -108,7 +110,8 @@ class ProgressReader {
  private:
   // Throws "FILE:LINE: message".
   [[noreturn]] void fail(const std::string& message) const {
-    throw std::runtime_error(path_.string() + ":" + std::to_string(line_number_) + ": " + message);
+    throw std::runtime_error(path_.string() + ":" + std::to_string(line_number_) + ": " +
+                             sim::printable_text(message));  // it may quote the file's text
   }
 
   // Finds the needed columns in the header line.
@@ -220,7 +223,8 @@ void read_config(const fs::path& folder, RunResults& run) {
   try {
     config = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    throw std::runtime_error(path.string() + ":" + std::to_string(e.mark.line + 1) + ": " +
+                             sim::printable_text(e.msg));  // yaml-cpp's may quote a control character
   }
   if (!config.IsMap()) throw std::runtime_error(path.string() + ": expected a map of keys");
   // The curve a run belongs to: its label, or its method when it has none.

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "experiments/experiment_config.h"
+#include "sim/printable_text.h"
 #include "experiments/run_folder.h"
 
 namespace nsr::experiments {
@@ -29,7 +30,8 @@ namespace nsr::experiments {
 // A sweep that cannot be planned; what() is one line naming the option (e.g. "--seeds: ...").
 class SweepError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  // `what` with its control characters escaped (the options may hold them), so one line.
+  explicit SweepError(const std::string& what) : std::runtime_error(sim::printable_text(what)) {}
 };
 
 // ---------------------------------------------------------------------------------------------

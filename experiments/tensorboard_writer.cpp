@@ -348,12 +348,19 @@ TensorBoardWriter::TensorBoardWriter(const std::filesystem::path& folder) {
     }
   }
   if (!file_) throw std::runtime_error(folder.string() + ": cannot create an event file");
+  std::setvbuf(file_, nullptr, _IONBF, 0);  // pending_ buffers, so a failure leaves nothing behind
   write_event(encode_file_version_event(kFileVersion, now_s));
   flush();
 }
 
 TensorBoardWriter::~TensorBoardWriter() {
-  if (file_) std::fclose(file_);  // flushes; nothing to report from a destructor
+  if (!file_) return;
+  try {
+    flush();
+  } catch (const std::exception&) {
+    // Nothing to report from a destructor; the file ends with its last complete record.
+  }
+  std::fclose(file_);
 }
 
 void TensorBoardWriter::add_scalar(const std::string& tag, float value, std::int64_t step,
@@ -367,16 +374,26 @@ void TensorBoardWriter::add_scalars(const std::vector<std::pair<std::string, flo
 }
 
 void TensorBoardWriter::flush() {
-  if (std::fflush(file_) != 0) {
-    throw std::runtime_error(path_.string() + ": write failed: " + std::strerror(errno));
+  if (failed_) throw std::runtime_error(path_.string() + ": an earlier write failed");
+  if (pending_.empty()) return;
+  if (std::fwrite(pending_.data(), 1, pending_.size(), file_) != pending_.size() ||
+      std::fflush(file_) != 0) {
+    const int error = errno;
+    failed_ = true;
+    // Cut the torn records off: the file ends with the last complete record again.
+    if (::ftruncate(::fileno(file_), off_t(size_)) != 0) {
+      // Nothing more to do: readers ignore an incomplete last record.
+    }
+    pending_.clear();
+    throw std::runtime_error(path_.string() + ": write failed: " + std::strerror(error));
   }
+  size_ += std::int64_t(pending_.size());
+  pending_.clear();
 }
 
 void TensorBoardWriter::write_event(const std::string& event) {
-  const std::string record = encode_tfrecord(event);
-  if (std::fwrite(record.data(), 1, record.size(), file_) != record.size()) {
-    throw std::runtime_error(path_.string() + ": write failed: " + std::strerror(errno));
-  }
+  if (failed_) throw std::runtime_error(path_.string() + ": an earlier write failed");
+  pending_ += encode_tfrecord(event);
 }
 
 // ---------------------------------------------------------------------------------------------

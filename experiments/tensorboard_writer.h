@@ -63,13 +63,15 @@ class TensorBoardWriter {
   TensorBoardWriter& operator=(const TensorBoardWriter&) = delete;
 
   // Appends one event holding one scalar. Buffered: call flush() to make it visible.
-  // Throws std::runtime_error naming the file when writing fails.
+  // Throws std::runtime_error naming the file after a failed flush.
   void add_scalar(const std::string& tag, float value, std::int64_t step, double wall_time_s);
   // Appends one event holding several scalars of the same step (one Summary with several
   // values). Throws std::runtime_error naming the file when writing fails.
   void add_scalars(const std::vector<std::pair<std::string, float>>& tagged_values,
                    std::int64_t step, double wall_time_s);
-  // Writes buffered records to the file. Throws std::runtime_error naming the file on failure.
+  // Writes buffered records to the file. Throws std::runtime_error "FILE: write failed:
+  // <strerror>" on failure (a full disk, a file-size limit); the file is then cut back to its
+  // last complete record, as it was after the previous flush, and the writer takes no more.
   void flush();
 
   // The event file.
@@ -80,7 +82,10 @@ class TensorBoardWriter {
   void write_event(const std::string& event);
 
   std::filesystem::path path_;  // the event file
-  std::FILE* file_ = nullptr;   // open on path_
+  std::FILE* file_ = nullptr;   // open on path_, unbuffered (pending_ is the buffer)
+  std::string pending_;         // framed records not written yet
+  std::int64_t size_ = 0;       // bytes in the file after the last good flush
+  bool failed_ = false;         // a write failed: the file was cut back, no more writes
 };
 
 // ---------------------------------------------------------------------------------------------

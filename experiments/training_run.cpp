@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 
 #include "experiments/episode_video.h"
 #include "experiments/progress_log.h"
@@ -17,6 +18,33 @@
 #include "sim/simulator_fingerprint.h"
 
 namespace nsr::experiments {
+namespace {
+
+// Whether `name` is a temporary file's: "<file>.tmp" (a checkpoint's, a PNG's) or
+// "<file>.tmp-<pid>" (an atomic write's, experiments/atomic_output_file).
+bool is_temporary_file_name(const std::string& name) {
+  const std::size_t at = name.rfind(".tmp");
+  if (at == std::string::npos || at == 0) return false;
+  const std::string rest = name.substr(at + 4);
+  if (rest.empty()) return true;
+  return rest.size() > 1 && rest[0] == '-' &&
+         rest.find_first_not_of("0123456789", 1) == std::string::npos;
+}
+
+// Removes the temporary files that a killed process left in the run folder and its videos/
+// (best effort). Called when a run resumes, before anything is written: no process writes
+// them then (one process at a time works in a run folder; MPI ranks write after a barrier).
+void remove_stale_temporary_files(const std::filesystem::path& folder) {
+  for (const std::filesystem::path& place : {folder, folder / "videos"}) {
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator(place, error)) {
+      if (entry.is_regular_file(error) && is_temporary_file_name(entry.path().filename().string()))
+        std::filesystem::remove(entry.path(), error);
+    }
+  }
+}
+
+}  // namespace
 
 TrainingRun::TrainingRun(const ExperimentConfig& config, const RunFolder& folder, bool resume,
                          rl::Reducer* reducer)
@@ -34,8 +62,15 @@ TrainingRun::TrainingRun(const ExperimentConfig& config, const RunFolder& folder
   if (resume) {
     rl::read_checkpoint(folder_.checkpoint_file(rank_).string(), *trainer_);
     resumed_ = true;
+    if (rank_ == 0) remove_stale_temporary_files(folder_.path());
     // A finished run extended by more epochs is no longer finished (until it is again).
-    if (rank_ == 0 && !trainer_->finished()) std::filesystem::remove(folder_.finished_marker());
+    if (rank_ == 0 && !trainer_->finished()) {
+      std::error_code error;
+      std::filesystem::remove(folder_.finished_marker(), error);
+      if (error)
+        throw std::runtime_error(folder_.finished_marker().string() +
+                                 ": cannot remove the finished marker: " + error.message());
+    }
   } else if (rank_ == 0) {
     folder_.create(config_, build_git_state(), read_git_state(NSR_DATA_DIR), processes_,
                    sim::default_simulator_fingerprint());
@@ -76,8 +111,8 @@ void TrainingRun::log(const std::string& line) {
   file << line << '\n';
   file.flush();  // a failure shows only once the buffer is written: report it here
   if (!file)
-    throw std::runtime_error(folder_.log_file().string() + ": cannot write: " +
-                             std::strerror(errno));
+    throw std::runtime_error(folder_.log_file().string() +
+                             ": cannot write: " + std::strerror(errno));
 }
 
 void TrainingRun::checkpoint() {

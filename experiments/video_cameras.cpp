@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "sim/printable_text.h"
+
 namespace nsr::experiments {
 namespace {
 
@@ -28,7 +30,7 @@ std::vector<std::string> parse_camera_list(std::string_view text) {
     names.emplace_back(
         trimmed(text.substr(start, comma == std::string_view::npos ? comma : comma - start)));
     if (names.back().empty())
-      throw std::invalid_argument("empty camera name in '" + std::string(text) + "'");
+      throw std::invalid_argument("empty camera name in '" + sim::printable_text(text) + "'");
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -40,9 +42,13 @@ std::vector<render::Camera> cameras_named(const std::vector<std::string>& names)
   if (names.empty()) throw std::invalid_argument("names no camera");
   std::vector<render::Camera> cameras;
   for (auto name = names.begin(); name != names.end(); ++name) {
-    cameras.push_back(render::Camera::named(*name));
+    try {
+      cameras.push_back(render::Camera::named(*name));
+    } catch (const std::invalid_argument& unknown) {
+      throw std::invalid_argument(sim::printable_text(unknown.what()));  // it quotes the name
+    }
     if (std::find(names.begin(), name, *name) != name)
-      throw std::invalid_argument("camera '" + *name + "' listed twice");
+      throw std::invalid_argument("camera '" + sim::printable_text(*name) + "' listed twice");
   }
   return cameras;
 }

@@ -25,10 +25,15 @@ void write_png(const Image& image, const std::string& path) {
   png.format = PNG_FORMAT_RGB;
 
   const std::string temporary = path + ".tmp";
+  errno = 0;
   const int ok = png_image_write_to_file(&png, temporary.c_str(), 0, image.rgb.data(),
                                          image.width * 3, nullptr);
   if (!ok) {
-    const std::string message = png.message;
+    // libpng says only "Write Error" when a write fails (a full disk): add the system's reason.
+    const int error = errno;
+    std::string message = png.message;
+    if (error != 0 && message.find(std::strerror(error)) == std::string::npos)
+      message += std::string(" (") + std::strerror(error) + ")";
     png_image_free(&png);
     std::remove(temporary.c_str());
     throw std::runtime_error("cannot write PNG '" + path + "': " + message);

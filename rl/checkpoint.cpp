@@ -74,12 +74,16 @@ class HashingFileBuffer final : public std::streambuf {
   // The hash and the count of the bytes written so far.
   std::uint64_t hash() const { return hash_; }
   std::uint64_t bytes() const { return bytes_; }
+  // The errno of the first short write (0: none), kept because the stream's own error paths
+  // (and the state records' messages) may change errno before it is reported.
+  int write_error() const { return write_error_; }
 
  protected:
   // Writes n bytes; returns how many were written.
   std::streamsize xsputn(const char* data, std::streamsize n) override {
     if (n <= 0) return 0;
     const std::size_t written = std::fwrite(data, 1, std::size_t(n), file_);
+    if (written != std::size_t(n) && write_error_ == 0) write_error_ = errno ? errno : EIO;
     hash_ = fnv1a_64(std::string_view(data, written), hash_);
     bytes_ += written;
     return std::streamsize(written);
@@ -95,6 +99,7 @@ class HashingFileBuffer final : public std::streambuf {
   std::FILE* file_;          // not owned
   std::uint64_t hash_;       // FNV-1a so far
   std::uint64_t bytes_ = 0;  // written so far
+  int write_error_ = 0;      // errno of the first short write
 };
 
 // An input stream buffer over bytes in memory (not copied; they must outlive it).
@@ -283,10 +288,20 @@ void write_checkpoint(const std::string& path, const Trainer& trainer, bool with
     write_failed("the header");
 
   // Payload, hashed on its way (after the fingerprint), then the checksum.
+  // A short write (a full disk, a file-size limit) makes the state records throw their own
+  // messages, which name no file: report it as this checkpoint's, with the write's errno.
   HashingFileBuffer payload(temporary.file, fnv1a_64(fingerprint));
   std::ostream payload_stream(&payload);
-  trainer.save(payload_stream, with_buffers);
-  if (!payload_stream) write_failed("the state");
+  try {
+    trainer.save(payload_stream, with_buffers);
+  } catch (const std::exception&) {
+    if (payload.write_error() == 0) throw;
+    payload_stream.setstate(std::ios::badbit);
+  }
+  if (!payload_stream || payload.write_error() != 0) {
+    errno = payload.write_error() ? payload.write_error() : EIO;
+    write_failed("the state");
+  }
   std::string trailer;
   append_little_endian(trailer, payload.hash(), 8);
   if (std::fwrite(trailer.data(), 1, trailer.size(), temporary.file) != trailer.size())

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "sim/data_directory.h"
@@ -164,7 +165,7 @@ Eigen::Quaterniond FetchRobot::gripper_down_orientation() {
 // Construction
 // ---------------------------------------------------------------------------------------------
 
-FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
+FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options) try
     : world_(world), options_(options) {
   model_ =
       load_urdf(options_.urdf_path, world_, MeshLibrary::shared(), fetch_load_options(options_));
@@ -288,6 +289,12 @@ FetchRobot::FetchRobot(PhysicsWorld& world, const FetchRobotOptions& options)
         kFingerLimitParameters, std::vector<double>(2, kBenchmarkFingerDofInverseWeight));
     world_.add_multibody_constraint(finger_limits_.get());
   }
+} catch (const std::out_of_range& missing) {
+  // A URDF without a joint or link that the robot needs (RobotModel's lookups, before anything
+  // is added to the world; the loaded model is destroyed and leaves it): the documented
+  // std::runtime_error naming the file, not std::out_of_range. Found by fuzzing.
+  throw std::runtime_error(options.urdf_path + ": " + missing.what() +
+                           ", which the Fetch robot needs");
 }
 
 FetchRobot::~FetchRobot() {

@@ -17,11 +17,17 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
 
 #include "sim/bullet_conversions.h"
 #include "sim/joint_limit_constraint.h"
+#include "sim/printable_text.h"
 #include "sim/mesh_library.h"
 #include "sim/mujoco_contact_solver.h"
 
@@ -109,10 +115,16 @@ class Loader {
   std::unique_ptr<RobotModel> load();
 
  private:
+  // Throws "FILE: ELEMENT: WHAT" on one line: names and file names from the URDF may hold
+  // control characters (found by fuzzing), written as \n, \r, \t or \xNN.
   [[noreturn]] void fail(const std::string& element, const std::string& what) const {
-    throw std::runtime_error(path_ + ": " + element + ": " + what);
+    throw std::runtime_error(printable_text(path_ + ": " + element + ": " + what));
   }
   urdf::ModelInterfaceSharedPtr parse() const;
+  // Throws when the <joint>s of the document close a loop of links (a link its own ancestor),
+  // before urdfdom sees them: urdfdom rejects such a file but leaks its links, whose shared
+  // pointers then form a cycle (found by fuzzing).
+  void check_joints_form_no_loop(const TiXmlDocument& document) const;
   void collect(const urdf::Link& link, int body, const Eigen::Isometry3d& X_LF);
   void add_link_contents(const urdf::Link& link, int body, const Eigen::Isometry3d& X_LF);
   GeometryInfo geometry_of(const urdf::Geometry& geometry, const std::string& element) const;
@@ -160,6 +172,8 @@ urdf::ModelInterfaceSharedPtr Loader::parse() const {
                              std::to_string(document.ErrorCol()) +
                              ": malformed XML: " + document.ErrorDesc());
 
+  check_joints_form_no_loop(document);
+
   CapturedParserLog log;
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
   if (!model) {
@@ -170,6 +184,40 @@ urdf::ModelInterfaceSharedPtr Loader::parse() const {
     throw std::runtime_error(path_ + ": " + reason);
   }
   return model;
+}
+
+void Loader::check_joints_form_no_loop(const TiXmlDocument& document) const {
+  const TiXmlElement* robot = document.RootElement();
+  if (!robot) return;  // urdfdom reports it
+  // The <parent link> and <child link> of each joint (the first parent of each child).
+  struct Edge {
+    std::string joint, parent, child;
+  };
+  std::vector<Edge> edges;
+  std::map<std::string, std::string> parent_of;
+  for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint;
+       joint = joint->NextSiblingElement("joint")) {
+    const TiXmlElement* parent = joint->FirstChildElement("parent");
+    const TiXmlElement* child = joint->FirstChildElement("child");
+    const char* parent_link = parent ? parent->Attribute("link") : nullptr;
+    const char* child_link = child ? child->Attribute("link") : nullptr;
+    if (!parent_link || !child_link) continue;  // urdfdom reports it
+    const char* name = joint->Attribute("name");
+    edges.push_back({name ? name : "", parent_link, child_link});
+    parent_of.emplace(child_link, parent_link);
+  }
+  for (const Edge& edge : edges) {
+    // Up from the parent: reaching the child closes a loop.
+    std::string link = edge.parent;
+    for (std::size_t step = 0; step <= edges.size(); ++step) {
+      if (link == edge.child)
+        fail("joint '" + edge.joint + "'",
+             "link '" + edge.child + "' would be its own ancestor (the joints form a loop)");
+      const auto up = parent_of.find(link);
+      if (up == parent_of.end()) break;
+      link = up->second;
+    }
+  }
 }
 
 std::string Loader::resolve_mesh_path(const std::string& filename,
@@ -193,7 +241,8 @@ std::string Loader::resolve_mesh_path(const std::string& filename,
     resolved = fs::path(filename).is_absolute() ? fs::path(filename) : urdf_dir / filename;
   }
   resolved = resolved.lexically_normal();
-  if (!fs::is_regular_file(resolved))
+  std::error_code error;  // e.g. a name too long: a missing mesh too (found by fuzzing)
+  if (!fs::is_regular_file(resolved, error))
     fail(element, "mesh file not found: '" + filename + "' (looked for " + resolved.string() + ")");
   return resolved.string();
 }

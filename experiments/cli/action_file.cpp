@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "sim/printable_text.h"
+
 namespace nsr::cli {
 namespace {
 
@@ -55,7 +57,7 @@ std::vector<std::string_view> fields_of(std::string_view line) {
 // "'" + std::string).
 std::string quoted(std::string_view field, std::string_view why) {
   std::string text(1, '\'');
-  text.append(field).append("' ").append(why);
+  text.append(sim::printable_text(field)).append("' ").append(why);
   return text;
 }
 

@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "sim/printable_text.h"
+
 namespace nsr::cli {
 
 // ---------------------------------------------------------------------------------------------
@@ -18,7 +20,9 @@ namespace nsr::cli {
 // A malformed command line (bad option value); reported as one line with exit code 2.
 class UsageError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  // `what` with its control characters escaped (option values may hold them), so one line.
+  explicit UsageError(const std::string& what)
+      : std::runtime_error(sim::printable_text(what)) {}
 };
 
 // Exit code of a usage error (unknown command, unknown or malformed option).

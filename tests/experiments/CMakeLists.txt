@@ -32,3 +32,11 @@ if(TARGET cpu_check_test)
   add_dependencies(cpu_check_test nsr)
   target_compile_definitions(cpu_check_test PRIVATE NSR_PROGRAM="$<TARGET_FILE:nsr>")
 endif()
+# kill_resume_test and full_disk_test too: they kill the real program at random moments, or run
+# it under a file-size limit or in read-only folders.
+foreach(name IN ITEMS kill_resume_test full_disk_test)
+  if(TARGET ${name})
+    add_dependencies(${name} nsr)
+    target_compile_definitions(${name} PRIVATE NSR_PROGRAM="$<TARGET_FILE:nsr>")
+  endif()
+endforeach()

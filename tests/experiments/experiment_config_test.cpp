@@ -485,6 +485,23 @@ TEST_F(ExperimentConfigTest, MissingFileCannotOpen) {
   EXPECT_EQ(load_error(folder_.string()), folder_.string() + ": cannot open");
 }
 
+// Found by fuzzing (fuzz/experiment_config_fuzzer.cpp, docs/reliability.md "Fuzzing"): text on
+// which yaml-cpp 0.7's LoadAll never returns, a base that is a device (read without end), and
+// control characters quoted in a message.
+TEST_F(ExperimentConfigTest, FuzzFindingsAreOneLineErrors) {
+  const std::string comma = write("comma.yaml", ",");
+  EXPECT_EQ(load_error(comma), comma + ":1: malformed YAML (no document can be read)");
+  const std::string device = write("device.yaml", "base: /dev/zero\n");
+  EXPECT_EQ(load_error(device),
+            device + ":1: key 'base': cannot open '/dev/zero' (not a regular file)");
+  const std::string message = error_of([] {
+    ExperimentConfig config;
+    apply_override(config, "se\ted=1\n");
+  });
+  EXPECT_EQ(message.find_first_of("\n\r\t"), std::string::npos) << message;
+  EXPECT_NE(message.find("'se\\ted'"), std::string::npos) << message;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Overrides
 // ---------------------------------------------------------------------------------------------

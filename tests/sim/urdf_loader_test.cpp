@@ -295,7 +295,10 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"NegativeMass", "negative_mass.urdf", {"antimatter_link"}},
         ErrorCase{"InertiaViolatesTriangleInequality", "bad_inertia.urdf", {"impossible_link"}},
         ErrorCase{"MovingLinkWithoutInertial", "no_inertial.urdf", {"ghost_link", "hinge"}},
-        ErrorCase{"FloatingJoint", "floating_joint.urdf", {"free_flyer"}}),
+        ErrorCase{"FloatingJoint", "floating_joint.urdf", {"free_flyer"}},
+        // Found by fuzzing: urdfdom leaks the links of a loop (docs/reliability.md, "Fuzzing").
+        ErrorCase{"JointsFormALoop", "joint_loop.urdf", {"joint 'elbow'", "forearm", "loop"}},
+        ErrorCase{"JointIsItsOwnParent", "self_parent_joint.urdf", {"twist", "hand", "loop"}}),
     [](const ::testing::TestParamInfo<ErrorCase>& info) { return info.param.label; });
 
 // Options naming things that are wrong are errors too: an excluded pair with an unknown link,
