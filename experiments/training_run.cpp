@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
 
 #include "experiments/episode_video.h"
@@ -21,8 +22,12 @@ namespace nsr::experiments {
 namespace {
 
 // Whether `name` is a temporary file's: "<file>.tmp" (a checkpoint's, a PNG's) or
-// "<file>.tmp-<pid>" (an atomic write's, experiments/atomic_output_file).
-bool is_temporary_file_name(const std::string& name) {
+// "<file>.tmp-<pid>" (an atomic write's, experiments/atomic_output_file), also with the
+// ".partial" of a video encoder writing into an atomic write's file (render/video_encoder).
+bool is_temporary_file_name(std::string name) {
+  constexpr std::string_view kPartial = ".partial";
+  if (name.size() > kPartial.size() && name.ends_with(kPartial))
+    name.resize(name.size() - kPartial.size());
   const std::size_t at = name.rfind(".tmp");
   if (at == std::string::npos || at == 0) return false;
   const std::string rest = name.substr(at + 4);

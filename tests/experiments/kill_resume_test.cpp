@@ -295,8 +295,8 @@ TEST_F(KillResumeTest, SweepKilledAtRandomMomentsFinishesWithTheUninterruptedRun
 }
 
 // A write killed half-way leaves its temporary file ("<file>.tmp-<pid>" of an atomic write,
-// "checkpoint.ckpt.tmp"); a resume removes them, in the run folder and in videos/, and nothing
-// else.
+// "checkpoint.ckpt.tmp", a video encoder's ".partial" of an atomic write's file); a resume
+// removes them, in the run folder and in videos/, and nothing else.
 TEST_F(KillResumeTest, ResumeRemovesTheTemporaryFilesOfKilledWrites) {
   const fs::path runs = root_ / "runs";
   ASSERT_EQ(
@@ -307,7 +307,8 @@ TEST_F(KillResumeTest, ResumeRemovesTheTemporaryFilesOfKilledWrites) {
   fs::create_directories(folder / "videos");
   const std::vector<std::string> stale{"progress.csv.tmp-4242", "checkpoint.ckpt.tmp",
                                        "config.yaml.tmp-17",
-                                       "videos/rl-video-episode-8.mp4.tmp-99"};
+                                       "videos/rl-video-episode-8.mp4.tmp-99",
+                                       "videos/rl-video-episode-8.mp4.tmp-99.partial"};
   const std::vector<std::string> kept{"notes.tmpl", "videos/my.tmp-video.mp4", "my.tmp-x"};
   for (const std::string& file : stale) std::ofstream(folder / file) << "torn";
   for (const std::string& file : kept) std::ofstream(folder / file) << "mine";
