@@ -84,8 +84,8 @@ double render_episode_frames(sim::FetchEnv& env, const VideoPolicy& policy, int 
 // camera_video_paths(path, settings.cameras): `path` for the first camera, `<stem>-<camera>.mp4`
 // beside it for each other. Every file is written in full or not at all: the videos are
 // finished under temporary names (experiments/atomic_output_file.h) and renamed into place only
-// once all of them are complete. Returns the success fraction. Throws std::invalid_argument on a bad camera
-// list, std::runtime_error when rendering or encoding fails, naming the file.
+// once all of them are complete. Returns the success fraction. Throws std::invalid_argument on a
+// bad camera list, std::runtime_error when rendering or encoding fails, naming the file.
 double record_episode_video(sim::FetchEnv& env, const VideoPolicy& policy, int episodes,
                             std::uint64_t seed, std::optional<double> reset_rejection,
                             const VideoSettings& settings, const std::string& path,

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/printable_text.h"
 #include "rl/trainer_settings.h"
+#include "sim/printable_text.h"
 
 namespace nsr::experiments {
 

@@ -84,8 +84,8 @@ class RowParser {
   void check_header(const Line& line) const {
     if (line.text != ProgressLog::header()) {
       throw std::runtime_error(location(line) + "not a progress.csv header: '" +
-                               sim::printable_text(line.text) + "' (expected '" + ProgressLog::header() +
-                               "')");
+                               sim::printable_text(line.text) + "' (expected '" +
+                               ProgressLog::header() + "')");
     }
   }
 

@@ -148,8 +148,7 @@ void RunFolder::create(const ExperimentConfig& config, const GitState& build,
     metadata << "source_commit: " << source_tree.commit
              << "  # the source tree's at the start: not this build's\n"
              << "source_dirty: " << (source_tree.dirty ? "true" : "false") << "\n";
-  metadata
-           << "simulator: " << yaml_quoted(simulator) << "\n"
+  metadata << "simulator: " << yaml_quoted(simulator) << "\n"
            << "started: " << now_iso8601() << "\n"
            << "host: " << host << "\n"
            << "cpu: " << yaml_quoted(read_cpu_model()) << "\n"

@@ -223,8 +223,9 @@ void read_config(const fs::path& folder, RunResults& run) {
   try {
     config = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path.string() + ":" + std::to_string(e.mark.line + 1) + ": " +
-                             sim::printable_text(e.msg));  // yaml-cpp's may quote a control character
+    throw std::runtime_error(
+        path.string() + ":" + std::to_string(e.mark.line + 1) + ": " +
+        sim::printable_text(e.msg));  // yaml-cpp's may quote a control character
   }
   if (!config.IsMap()) throw std::runtime_error(path.string() + ": expected a map of keys");
   // The curve a run belongs to: its label, or its method when it has none.

@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "experiments/experiment_config.h"
-#include "sim/printable_text.h"
 #include "experiments/run_folder.h"
+#include "sim/printable_text.h"
 
 namespace nsr::experiments {
 

@@ -67,8 +67,8 @@ void Antialiasing::apply(const std::uint8_t* rgba, int width, int height, Image&
       const float se = down_row[x + 1], sw = down_row[x - 1];
 
       // Orientation: a horizontal edge has large second differences across rows.
-      const float across_rows = 2.0f * std::abs(n + s - 2.0f * m) +
-                                std::abs(ne + se - 2.0f * e) + std::abs(nw + sw - 2.0f * west);
+      const float across_rows = 2.0f * std::abs(n + s - 2.0f * m) + std::abs(ne + se - 2.0f * e) +
+                                std::abs(nw + sw - 2.0f * west);
       const float across_columns = 2.0f * std::abs(e + west - 2.0f * m) +
                                    std::abs(ne + nw - 2.0f * n) + std::abs(se + sw - 2.0f * s);
       const bool horizontal = across_rows >= across_columns;

@@ -2,8 +2,6 @@
 
 #include "render/scene_renderer.h"
 
-#include "render/antialiasing.h"
-
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -16,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "render/antialiasing.h"
 #include "render/gl_api.h"
 
 namespace nsr::render {
@@ -38,8 +37,8 @@ int shadow_map_size(int width, int height) {
 }
 // Tessellation of the primitives. The sphere is the goal marker, a few pixels to a few dozen
 // across: 400 triangles keep it round (each triangle costs llvmpipe set-up time in both passes).
-constexpr int kSphereSlices = 20;  // around z
-constexpr int kSphereStacks = 10;  // pole to pole
+constexpr int kSphereSlices = 20;                        // around z
+constexpr int kSphereStacks = 10;                        // pole to pole
 constexpr int kCylinderSlices = 32;                      // around z
 constexpr float kBackground[3] = {0.62f, 0.66f, 0.72f};  // sRGB clear colour
 
@@ -79,8 +78,8 @@ void main() {
 )";
 // Per-fragment work dominates the frame on llvmpipe, so the shader is kept lean: the base colour
 // arrives already linear (converted once per visual on the CPU), and the PCF is four bilinear
-// comparison taps on a 2x2 grid one texel apart (each tap blends 2x2 texels, so the kernel still spans
-// the 3x3 texels of the former nine taps, with smoother weights).
+// comparison taps on a 2x2 grid one texel apart (each tap blends 2x2 texels, so the kernel still
+// spans the 3x3 texels of the former nine taps, with smoother weights).
 constexpr const char* kLitFragment = R"(
 in vec3 world_position;
 in vec3 world_normal;
@@ -347,12 +346,12 @@ Eigen::Matrix4d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& targe
 // the frame's vertex buffer.
 struct Draw {
   const Mesh* mesh = nullptr;
-  Eigen::Matrix4d model;            // mesh frame to world, with the visual's scale
-  Eigen::Matrix3f normal_matrix;    // its inverse transpose, for normals
-  Eigen::Vector3f linear_colour;    // the visual's sRGB colour in linear light
-  Eigen::Vector3d min_W, max_W;     // its world bounding box
-  bool casts_shadow = true;         // whether the shadow pass draws it
-  unsigned first_vertex = 0;        // index of its first vertex in the frame's buffer
+  Eigen::Matrix4d model;          // mesh frame to world, with the visual's scale
+  Eigen::Matrix3f normal_matrix;  // its inverse transpose, for normals
+  Eigen::Vector3f linear_colour;  // the visual's sRGB colour in linear light
+  Eigen::Vector3d min_W, max_W;   // its world bounding box
+  bool casts_shadow = true;       // whether the shadow pass draws it
+  unsigned first_vertex = 0;      // index of its first vertex in the frame's buffer
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -371,8 +370,8 @@ struct SceneRenderer::Resources {
   GLuint frame_vao = 0, frame_vbo = 0, frame_ebo = 0;
   std::vector<float> frame_vertices;
   std::vector<unsigned> frame_indices;
-  std::vector<Draw> draws;            // the frame's visuals (reused between frames)
-  std::vector<Draw*> lit_order;       // the same, front to back, the floor last
+  std::vector<Draw> draws;                   // the frame's visuals (reused between frames)
+  std::vector<Draw*> lit_order;              // the same, front to back, the floor last
   Eigen::Vector3d scene_min, scene_max;      // the frame's world bounds of every visual
   Eigen::Vector3d casters_min, casters_max;  // ... and of those that cast shadows
   std::size_t lit_index_count = 0;           // the lit pass's indices (first in frame_indices)
@@ -391,8 +390,7 @@ SceneRenderer::SceneRenderer()
   const GlApi& gl = context_->gl();
   Resources& r = *resources_;
   r.shadow_program = link(gl, kShadowVertex, kShadowFragment);
-  r.shadow_light_view_projection =
-      gl.GetUniformLocation(r.shadow_program, "light_view_projection");
+  r.shadow_light_view_projection = gl.GetUniformLocation(r.shadow_program, "light_view_projection");
   r.lit_program = link(gl, kLitVertex, lit_fragment_source().c_str());
   r.view_projection = gl.GetUniformLocation(r.lit_program, "view_projection");
   r.light_view_projection = gl.GetUniformLocation(r.lit_program, "light_view_projection");
@@ -420,7 +418,6 @@ SceneRenderer::SceneRenderer()
   GLint max_renderbuffer = 0;
   gl.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_renderbuffer);
   max_size_ = std::min(16384, static_cast<int>(max_renderbuffer));
-
 }
 
 SceneRenderer::~SceneRenderer() = default;  // destroying the context frees its GL objects
@@ -521,8 +518,8 @@ void SceneRenderer::collect_visuals(const sim::SceneSnapshot& snapshot) {
       case sim::SceneVisual::Kind::kMesh: {
         auto it = r.meshes.find(visual.mesh_path);
         if (it == r.meshes.end())
-          it = r.meshes.emplace(visual.mesh_path, make_mesh(load_mesh_file(visual.mesh_path)))
-                   .first;
+          it =
+              r.meshes.emplace(visual.mesh_path, make_mesh(load_mesh_file(visual.mesh_path))).first;
         mesh = &it->second;
         scale = visual.scale;
         break;
@@ -610,7 +607,8 @@ Eigen::Matrix4d SceneRenderer::light_view_projection() const {
     const Eigen::Vector3d p_Wc((corner & 1) ? casters_max.x() : casters_min.x(),
                                (corner & 2) ? casters_max.y() : casters_min.y(),
                                (corner & 4) ? casters_max.z() : casters_min.z());
-    const Eigen::Vector3d p_L = (light_view * (draws.empty() ? centre : p_W).homogeneous()).head<3>();
+    const Eigen::Vector3d p_L =
+        (light_view * (draws.empty() ? centre : p_W).homogeneous()).head<3>();
     const Eigen::Vector3d p_Lc =
         (light_view * (draws.empty() ? centre : p_Wc).homogeneous()).head<3>();
     light_min = light_min.cwiseMin(Eigen::Vector3d(p_Lc.x(), p_Lc.y(), p_L.z()));
@@ -654,10 +652,10 @@ void SceneRenderer::upload_triangles(const Camera& camera) {
       const Eigen::Vector3f n_M(mesh.vertices[i + 3], mesh.vertices[i + 4], mesh.vertices[i + 5]);
       const Eigen::Vector3f p_W = model.topLeftCorner<3, 3>() * p_M + model.topRightCorner<3, 1>();
       const Eigen::Vector3f n_W = draw.normal_matrix * n_M;
-      r.frame_vertices.insert(r.frame_vertices.end(),
-                              {p_W.x(), p_W.y(), p_W.z(), n_W.x(), n_W.y(), n_W.z(),
-                               draw.linear_colour.x(), draw.linear_colour.y(),
-                               draw.linear_colour.z()});
+      r.frame_vertices.insert(
+          r.frame_vertices.end(),
+          {p_W.x(), p_W.y(), p_W.z(), n_W.x(), n_W.y(), n_W.z(), draw.linear_colour.x(),
+           draw.linear_colour.y(), draw.linear_colour.z()});
     }
     for (const unsigned index : mesh.indices) r.frame_indices.push_back(draw.first_vertex + index);
   }

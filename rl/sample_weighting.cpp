@@ -210,9 +210,8 @@ void SampleWeighting::fill_count_weights(ConstVectorRef novelty) {
   for (int i = 0; i < n; ++i) {
     const double scaled =
         nsr_score(novelty[i], novelty_mean_, novelty_std_, parameters_.std_epsilon);
-    reference[i] = static_cast<float>(
-        std::clamp(std::trunc(scaled) + parameters_.bias, double(parameters_.min),
-                   double(parameters_.max)));
+    reference[i] = static_cast<float>(std::clamp(std::trunc(scaled) + parameters_.bias,
+                                                 double(parameters_.min), double(parameters_.max)));
   }
   for (int k = 0; k < kCountPasses; ++k) {
     fill_pass_mask(reference, k, pass_weights_.col(k).head(n));

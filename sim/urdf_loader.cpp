@@ -27,9 +27,9 @@
 
 #include "sim/bullet_conversions.h"
 #include "sim/joint_limit_constraint.h"
-#include "sim/printable_text.h"
 #include "sim/mesh_library.h"
 #include "sim/mujoco_contact_solver.h"
+#include "sim/printable_text.h"
 
 namespace nsr::sim {
 namespace {

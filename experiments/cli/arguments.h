@@ -21,8 +21,7 @@ namespace nsr::cli {
 class UsageError : public std::runtime_error {
  public:
   // `what` with its control characters escaped (option values may hold them), so one line.
-  explicit UsageError(const std::string& what)
-      : std::runtime_error(sim::printable_text(what)) {}
+  explicit UsageError(const std::string& what) : std::runtime_error(sim::printable_text(what)) {}
 };
 
 // Exit code of a usage error (unknown command, unknown or malformed option).

@@ -104,8 +104,8 @@ std::string job_title(const PlannedJob& plan, std::size_t index, std::size_t cou
 
 // `nsr campaign run`.
 int run_jobs(const CampaignArguments& args, const experiments::Campaign& campaign,
-             const std::vector<PlannedJob>& planned, const fs::path& runs,
-             const fs::path& results, std::ostream& out, std::ostream& err) {
+             const std::vector<PlannedJob>& planned, const fs::path& runs, const fs::path& results,
+             std::ostream& out, std::ostream& err) {
   if (args.jobs < 1)
     throw UsageError("--jobs: expected at least 1, got " + std::to_string(args.jobs));
   const experiments::CampaignLock lock(runs);

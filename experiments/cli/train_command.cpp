@@ -134,19 +134,21 @@ int run_train_command(const TrainArguments& args, std::ostream& out, std::ostrea
 
   StopOnInterrupt stop_on_interrupt;
   const std::int64_t first_cycle = run.trainer().cycles_done();
-  const bool finished = run.run(StopOnInterrupt::requested(), [&](const experiments::RunProgress& p) {
-    if (!show) return;
-    if (args.interactive) {
-      out << progress_bar(p, first_cycle) << std::flush;
-    } else if (p.report->evaluated) {
-      char line[256];
-      std::snprintf(line, sizeof line, "epoch %d cycle %d: success %.3f (%lld/%lld cycles, %s)\n",
-                    p.report->epoch, p.report->cycle, p.report->success_rate,
-                    static_cast<long long>(p.cycles_done), static_cast<long long>(p.cycles_total),
-                    duration_text(p.elapsed_s).c_str());
-      out << line << std::flush;
-    }
-  });
+  const bool finished =
+      run.run(StopOnInterrupt::requested(), [&](const experiments::RunProgress& p) {
+        if (!show) return;
+        if (args.interactive) {
+          out << progress_bar(p, first_cycle) << std::flush;
+        } else if (p.report->evaluated) {
+          char line[256];
+          std::snprintf(line, sizeof line,
+                        "epoch %d cycle %d: success %.3f (%lld/%lld cycles, %s)\n", p.report->epoch,
+                        p.report->cycle, p.report->success_rate,
+                        static_cast<long long>(p.cycles_done),
+                        static_cast<long long>(p.cycles_total), duration_text(p.elapsed_s).c_str());
+          out << line << std::flush;
+        }
+      });
   if (show && args.interactive) out << '\n';
   if (!finished) {
     if (rank0)

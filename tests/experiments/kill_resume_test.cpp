@@ -306,8 +306,7 @@ TEST_F(KillResumeTest, ResumeRemovesTheTemporaryFilesOfKilledWrites) {
   const fs::path folder = runs / "small" / "seed0";
   fs::create_directories(folder / "videos");
   const std::vector<std::string> stale{"progress.csv.tmp-4242", "checkpoint.ckpt.tmp",
-                                       "config.yaml.tmp-17",
-                                       "videos/rl-video-episode-8.mp4.tmp-99",
+                                       "config.yaml.tmp-17", "videos/rl-video-episode-8.mp4.tmp-99",
                                        "videos/rl-video-episode-8.mp4.tmp-99.partial"};
   const std::vector<std::string> kept{"notes.tmpl", "videos/my.tmp-video.mp4", "my.tmp-x"};
   for (const std::string& file : stale) std::ofstream(folder / file) << "torn";

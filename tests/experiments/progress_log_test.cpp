@@ -2,7 +2,6 @@
 // and a partial last line dropped), header and row errors naming the file, and read().
 
 #include "experiments/progress_log.h"
-#include "tests/experiments/scratch_folder.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -13,6 +12,8 @@
 #include <iterator>
 #include <stdexcept>
 #include <string>
+
+#include "tests/experiments/scratch_folder.h"
 
 namespace nsr::experiments {
 namespace {

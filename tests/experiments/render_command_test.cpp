@@ -46,9 +46,7 @@ std::string contents(const fs::path& path) {
 class RenderCommandTest : public ::testing::Test {
  protected:
   // Makes the folder, named after the test.
-  void SetUp() override {
-    folder_ = nsr::test_support::fresh_test_folder("nsr_render_test");
-  }
+  void SetUp() override { folder_ = nsr::test_support::fresh_test_folder("nsr_render_test"); }
   // Removes the folder.
   void TearDown() override { fs::remove_all(folder_); }
 

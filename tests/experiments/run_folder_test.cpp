@@ -1,7 +1,6 @@
 // Tests of experiments/run_folder: the CPU model read from /proc/cpuinfo texts, YAML quoting,
 // and a new run's metadata.yaml (commit, dirty flag, host, CPU model and count).
 
-#include "experiments/build_info.h"
 #include "experiments/run_folder.h"
 
 #include <gtest/gtest.h>
@@ -11,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "experiments/build_info.h"
 #include "tests/experiments/scratch_folder.h"
 
 namespace nsr::experiments {

@@ -70,7 +70,9 @@ TEST(Antialiasing, SmoothsAStaircaseEdgeOnlyAlongIt) {
 
 TEST(Antialiasing, SameFrameGivesTheSameBytesAndReusesTheImage) {
   const int width = 40, height = 30;
-  auto grey = [](int x, int y) { return static_cast<std::uint8_t>((x * 7 + y * 13) % 5 ? 30 : 220); };
+  auto grey = [](int x, int y) {
+    return static_cast<std::uint8_t>((x * 7 + y * 13) % 5 ? 30 : 220);
+  };
   const std::vector<std::uint8_t> rgba = frame(width, height, grey);
   Image a, b;
   Antialiasing antialiasing;

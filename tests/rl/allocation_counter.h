@@ -24,7 +24,8 @@
 extern "C" {
 // The sanitizers' allocation hooks (sanitizer/allocator_interface.h, not shipped with GCC):
 // called on every allocation and deallocation of the sanitizer's allocator.
-int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                  std::size_t),
                                               void (*free_hook)(const volatile void*));
 }
 #else

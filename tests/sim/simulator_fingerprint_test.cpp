@@ -15,7 +15,7 @@ TEST(SimulatorFingerprint, SameBuildSameFingerprintOtherPhysicsAnother) {
   const std::string exact = simulator_fingerprint(true);
   EXPECT_EQ(exact.size(), 16u);
   EXPECT_EQ(exact.find_first_not_of("0123456789abcdef"), std::string::npos) << exact;
-  EXPECT_EQ(simulator_fingerprint(true), exact);  // deterministic
+  EXPECT_EQ(simulator_fingerprint(true), exact);   // deterministic
   EXPECT_NE(simulator_fingerprint(false), exact);  // the approximate arm is another simulator
   EXPECT_EQ(default_simulator_fingerprint(),
             simulator_fingerprint(FetchTaskConfig{}.exact_mujoco_joints));
