@@ -53,6 +53,12 @@ if(NSR_BUILD_PYTHON)
   endif()
 endif()
 option(NSR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# Rendering: render/ (off-screen OpenGL with OSMesa, MP4 videos with FFmpeg, PNGs with libpng)
+# and what uses it: `nsr snapshot`, `nsr render`, training's evaluation videos and the Python
+# package's render(). OFF builds and tests everything else without those libraries (e.g. for
+# training on a headless cluster); the features that need rendering then refuse in one line
+# (experiments/rendering.h).
+option(NSR_WITH_RENDER "Build render/ and the pictures and videos (needs OSMesa, FFmpeg, libpng)" ON)
 
 # Sanitizer builds (scripts/run_sanitizer_tests.sh, docs/reliability.md "Sanitizers"):
 # "address" is AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer, undefined
@@ -96,7 +102,8 @@ endif()
 set(NSR_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}" CACHE PATH "Folder holding robots/ and meshes/")
 
 # ---------------------------------------------------------------------------------------------
-# Dependencies (all Debian 12 packages; see scripts/install_dependencies.sh)
+# Dependencies (all Debian 12 packages; see scripts/install_dependencies.sh); render/ finds its
+# own (OSMesa, FFmpeg, libpng), only with NSR_WITH_RENDER
 # ---------------------------------------------------------------------------------------------
 find_package(PkgConfig REQUIRED)
 # Bullet in double precision: the -float64 libraries of libbullet-dev.
@@ -115,7 +122,14 @@ find_package(Threads REQUIRED)
 # ---------------------------------------------------------------------------------------------
 add_subdirectory(rl)
 add_subdirectory(sim)
-add_subdirectory(render)
+# NSR_RENDER_LIBRARY: render/'s library where it is built, for the libraries that link it.
+if(NSR_WITH_RENDER)
+  add_subdirectory(render)
+  set(NSR_RENDER_LIBRARY nsr_render)
+else()
+  message(STATUS "render/: not built (NSR_WITH_RENDER=OFF): no pictures or videos")
+  set(NSR_RENDER_LIBRARY "")
+endif()
 add_subdirectory(experiments)
 if(NSR_BUILD_PYTHON)
   add_subdirectory(python)

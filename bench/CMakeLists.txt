@@ -13,6 +13,9 @@ endif()
 # learner_bench: updates/s of the learner and a whole training step, against PyTorch.
 add_executable(learner_bench learner_bench.cpp)
 target_link_libraries(learner_bench PRIVATE nsr_rl nsr_sim benchmark::benchmark)
-# render_bench: frames per second of the off-screen renderer and MP4 encoding time per episode.
-add_executable(render_bench render_bench.cpp)
-target_link_libraries(render_bench PRIVATE nsr_render nsr_sim benchmark::benchmark)
+# render_bench: frames per second of the off-screen renderer and MP4 encoding time per episode
+# (only where render/ is built, NSR_WITH_RENDER).
+if(NSR_WITH_RENDER)
+  add_executable(render_bench render_bench.cpp)
+  target_link_libraries(render_bench PRIVATE nsr_render nsr_sim benchmark::benchmark)
+endif()

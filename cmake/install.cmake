@@ -7,6 +7,9 @@
 #   P/lib/cmake/nsr_bullet/   find_package(nsr_bullet): nsr_bullet::goal_env, ::rl, ::sim,
 #                             ::render, ::experiments
 #   P/lib/python3/dist-packages/nsr_bullet/   the Python package (NSR_BUILD_PYTHON)
+# Without rendering (NSR_WITH_RENDER=OFF) there is no libnsr_render.a and no ::render, and of
+# render/'s headers only camera.h (the camera names and geometry that nsr_experiments has then,
+# experiments/video_cameras.h includes it); experiments/episode_video.h is left out too.
 # The installed programs find the data relative to themselves (sim/data_directory.h). Included
 # by the top CMakeLists.txt after every library is defined; `cpack -G DEB` packages the same.
 include(GNUInstallDirs)
@@ -21,7 +24,7 @@ set(NSR_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE
 # ---------------------------------------------------------------------------------------------
 # The libraries, as the package's namespaced targets
 # ---------------------------------------------------------------------------------------------
-set(NSR_INSTALLED_LIBRARIES nsr_goal_env nsr_rl nsr_sim nsr_render nsr_experiments)
+set(NSR_INSTALLED_LIBRARIES nsr_goal_env nsr_rl nsr_sim ${NSR_RENDER_LIBRARY} nsr_experiments)
 foreach(target IN LISTS NSR_INSTALLED_LIBRARIES)
   string(REPLACE "nsr_" "" export_name "${target}")
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
@@ -37,9 +40,18 @@ install(TARGETS nsr RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 
 # The public headers: every header of the libraries' folders (not the command line's, tests'
 # or bindings').
-foreach(folder rl sim render experiments)
+if(NSR_WITH_RENDER)
+  set(NSR_HEADER_FOLDERS rl sim render experiments)
+  set(NSR_HEADERS_LEFT_OUT "")
+else()
+  set(NSR_HEADER_FOLDERS rl sim experiments)
+  set(NSR_HEADERS_LEFT_OUT PATTERN "episode_video.h" EXCLUDE)
+  install(FILES "${PROJECT_SOURCE_DIR}/render/camera.h" DESTINATION "${NSR_INSTALL_INCLUDE_DIR}/render")
+endif()
+foreach(folder IN LISTS NSR_HEADER_FOLDERS)
   install(DIRECTORY "${PROJECT_SOURCE_DIR}/${folder}/" DESTINATION "${NSR_INSTALL_INCLUDE_DIR}/${folder}"
-          FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE PATTERN "paper" EXCLUDE)
+          FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE PATTERN "paper" EXCLUDE
+          ${NSR_HEADERS_LEFT_OUT})
 endforeach()
 
 # ---------------------------------------------------------------------------------------------
@@ -96,6 +108,10 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # the runtime libraries' packages, from dpkg-shlibdeps
 # Loaded at run time (dlopen) by the rendering, so invisible to dpkg-shlibdeps (Debian 12 names),
 # and the Python package's numpy.
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
-    "libosmesa6, libavcodec59, libavformat59, libswscale6, libavutil57, python3-numpy")
+if(NSR_WITH_RENDER)
+  set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
+      "libosmesa6, libavcodec59, libavformat59, libswscale6, libavutil57, python3-numpy")
+else()
+  set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-numpy")
+endif()
 include(CPack)

@@ -9,6 +9,13 @@
 file(GLOB NSR_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 list(REMOVE_ITEM NSR_EXPERIMENTS_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/cpu_check.cpp")
+if(NOT NSR_WITH_RENDER)
+  # Without render/ (NSR_WITH_RENDER=OFF): no episode videos, but the camera geometry and names
+  # of render/camera (Eigen only), which configs (`video_camera`) and the Python package's
+  # `camera` are checked against as in a build with rendering.
+  list(REMOVE_ITEM NSR_EXPERIMENTS_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/episode_video.cpp")
+  list(APPEND NSR_EXPERIMENTS_SOURCES "${PROJECT_SOURCE_DIR}/render/camera.cpp")
+endif()
 # The commit the build is made from (build_info.h), rewritten at every build when it changed.
 set(NSR_BUILD_COMMIT_SOURCE "${CMAKE_CURRENT_BINARY_DIR}/generated/build_commit.cpp")
 add_custom_target(nsr_build_commit
@@ -30,7 +37,9 @@ set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/required_cpu_features.c
 target_include_directories(nsr_experiments PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>")
 target_compile_features(nsr_experiments PUBLIC cxx_std_20)
 target_compile_definitions(nsr_experiments PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
-target_link_libraries(nsr_experiments PUBLIC nsr_rl nsr_sim nsr_render yaml-cpp)
+# Whether render/ is built (1 or 0, experiments/rendering.h), for every target linked to this.
+target_compile_definitions(nsr_experiments PUBLIC NSR_WITH_RENDER=$<BOOL:${NSR_WITH_RENDER}>)
+target_link_libraries(nsr_experiments PUBLIC nsr_rl nsr_sim ${NSR_RENDER_LIBRARY} yaml-cpp)
 
 # ---------------------------------------------------------------------------------------------
 # nsr_cpu_check: the startup check of the CPU's instruction sets (cpu_check.h), compiled for the
@@ -47,12 +56,20 @@ target_compile_options(nsr_cpu_check PRIVATE -march=x86-64 -mtune=generic)
 # nsr_cli: the commands
 # ---------------------------------------------------------------------------------------------
 file(GLOB NSR_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp")
+if(NSR_WITH_RENDER)
+  list(REMOVE_ITEM NSR_CLI_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/cli/no_rendering_command.cpp")
+else()
+  # `nsr snapshot` and `nsr render` are listed all the same, and refuse in one line
+  # (cli/no_rendering_command.h).
+  list(REMOVE_ITEM NSR_CLI_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/cli/snapshot_command.cpp"
+       "${CMAKE_CURRENT_SOURCE_DIR}/cli/render_command.cpp")
+endif()
 add_library(nsr_cli STATIC ${NSR_CLI_SOURCES})
 target_include_directories(nsr_cli PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_features(nsr_cli PUBLIC cxx_std_20)
 target_compile_definitions(nsr_cli PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
 target_link_libraries(nsr_cli
-  PUBLIC nsr_experiments nsr_sim nsr_render Eigen3::Eigen
+  PUBLIC nsr_experiments nsr_sim ${NSR_RENDER_LIBRARY} Eigen3::Eigen
   PRIVATE CLI11::CLI11
 )
 

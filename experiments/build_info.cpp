@@ -1,6 +1,7 @@
 #include "experiments/build_info.h"
 
 #include "experiments/cpu_check.h"
+#include "experiments/rendering.h"
 
 namespace nsr::experiments {
 
@@ -30,7 +31,8 @@ std::string build_description() {
   std::string text = std::string("nsr-bullet ") + NSR_VERSION + ", commit " + commit.substr(0, 12) +
                      (kBuildDirty ? " (dirty)" : "") + ", " + NSR_BUILD_TYPE + ", " +
                      instruction_set();
-  return text + " (-march=" + kBuildArchitecture + ")";
+  return text + " (-march=" + kBuildArchitecture +
+         "), rendering: " + (kRenderingBuilt ? "yes" : "no");
 }
 
 }  // namespace nsr::experiments

@@ -9,6 +9,8 @@
 #include <string_view>
 #include <system_error>
 
+#include "experiments/rendering.h"
+
 namespace nsr::experiments {
 
 namespace {
@@ -178,6 +180,7 @@ std::vector<SweepPoint> plan_sweep(const std::string& config_path,
     common_keys.insert(key);
   }
   const ExperimentConfig base = load_experiment_config(config_path, common_overrides);
+  check_config_renderable(base);  // before any run starts
 
   // Every setting on its own: a known key, values the key takes.
   std::set<std::string> setting_keys;
@@ -240,6 +243,7 @@ std::vector<SweepPoint> plan_sweep(const std::string& config_path,
       }
       try {
         point.config = load_experiment_config(config_path, point.overrides);
+        check_config_renderable(point.config);
       } catch (const ConfigError& error) {
         std::string what = "grid point";
         for (std::size_t i = common_overrides.size(); i < point.overrides.size(); ++i)

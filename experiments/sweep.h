@@ -72,7 +72,9 @@ std::string folder_safe(const std::string& value);
 // ConfigError for a bad file or common override, SweepError naming the --set option for a bad
 // setting (unknown key, bad value) and when two settings share a key, a setting and a common
 // override set the same key, a common override sets `seed`, or two points would share a run
-// folder.
+// folder. A point that asks for videos in a build without rendering is refused as its training
+// would be (check_config_renderable): ConfigError for the config and common overrides,
+// SweepError naming the point otherwise.
 std::vector<SweepPoint> plan_sweep(const std::string& config_path,
                                    const std::vector<std::uint64_t>& seeds,
                                    const std::vector<SweepSetting>& settings,

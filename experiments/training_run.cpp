@@ -12,6 +12,7 @@
 
 #include "experiments/episode_video.h"
 #include "experiments/progress_log.h"
+#include "experiments/rendering.h"
 #include "experiments/tensorboard_writer.h"
 #include "experiments/video_cameras.h"
 #include "rl/checkpoint.h"
@@ -54,6 +55,7 @@ void remove_stale_temporary_files(const std::filesystem::path& folder) {
 TrainingRun::TrainingRun(const ExperimentConfig& config, const RunFolder& folder, bool resume,
                          rl::Reducer* reducer)
     : config_(config), folder_(folder), reducer_(reducer) {
+  check_config_renderable(config_);  // videos this build cannot make: refused before any write
   if (reducer_) {
     rank_ = reducer_->rank();
     processes_ = reducer_->size();
@@ -126,6 +128,7 @@ void TrainingRun::checkpoint() {
 }
 
 void TrainingRun::record_video(const rl::CycleReport& report) {
+#if NSR_WITH_RENDER
   // Gymnasium's RecordVideo names: the index is the training episodes so far; the first camera's
   // video has the plain name, each other camera's "-<camera>" before ".mp4".
   const std::filesystem::path path =
@@ -153,6 +156,11 @@ void TrainingRun::record_video(const rl::CycleReport& report) {
                                " (set video_required: false to train on without videos)");
     log(std::string("warning: no video: ") + e.what());
   }
+#else
+  // Not reached in a build without rendering (no episode videos): the constructor refused a
+  // config that asks for videos (check_config_renderable).
+  throw NoRenderingError("evaluation video after epoch " + std::to_string(report.epoch));
+#endif
 }
 
 bool TrainingRun::run(const std::atomic<bool>& stop,

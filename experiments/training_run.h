@@ -39,7 +39,9 @@ class TrainingRun {
  public:
   // Builds the trainer for `config`; with `resume` the folder must hold a checkpoint (which is
   // read) and progress.csv is cut back to it; otherwise the folder is created (and must not hold
-  // a run). `reducer` joins MPI processes (null: alone); only rank 0 writes the logs.
+  // a run). `reducer` joins MPI processes (null: alone); only rank 0 writes the logs. Throws
+  // ConfigError before anything is written when the config asks for videos and this build has
+  // no rendering (check_config_renderable, experiments/rendering.h).
   TrainingRun(const ExperimentConfig& config, const RunFolder& folder, bool resume,
               rl::Reducer* reducer = nullptr);
   ~TrainingRun();

@@ -25,6 +25,7 @@ add_library(nsr_fuzz_parsers STATIC
   "${PROJECT_SOURCE_DIR}/experiments/atomic_output_file.cpp"
   "${PROJECT_SOURCE_DIR}/experiments/experiment_config.cpp"
   "${PROJECT_SOURCE_DIR}/experiments/progress_log.cpp"
+  "${PROJECT_SOURCE_DIR}/experiments/rendering.cpp"
   "${PROJECT_SOURCE_DIR}/experiments/run_folder.cpp"
   "${PROJECT_SOURCE_DIR}/experiments/run_results.cpp"
   "${PROJECT_SOURCE_DIR}/experiments/sweep.cpp"
@@ -39,6 +40,8 @@ add_dependencies(nsr_fuzz_parsers nsr_build_commit)
 target_include_directories(nsr_fuzz_parsers PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_features(nsr_fuzz_parsers PUBLIC cxx_std_20)
 target_compile_definitions(nsr_fuzz_parsers PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
+# As nsr_experiments defines it (experiments/rendering.h: the sweep planner checks configs).
+target_compile_definitions(nsr_fuzz_parsers PUBLIC NSR_WITH_RENDER=$<BOOL:${NSR_WITH_RENDER}>)
 target_link_libraries(nsr_fuzz_parsers PUBLIC nsr_rl nsr_sim yaml-cpp Eigen3::Eigen)
 
 # ---------------------------------------------------------------------------------------------

@@ -28,7 +28,7 @@ set_target_properties(nsr_python_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${NSR_PYTHON_PACKAGE_DIR}"
 )
 target_include_directories(nsr_python_core PRIVATE "${PROJECT_SOURCE_DIR}")
-target_link_libraries(nsr_python_core PRIVATE nsr_cpu_check nsr_experiments nsr_sim nsr_rl nsr_render)
+target_link_libraries(nsr_python_core PRIVATE nsr_cpu_check nsr_experiments nsr_sim nsr_rl ${NSR_RENDER_LIBRARY})
 
 # The pure-Python files, copied beside the extension (again whenever one changes).
 file(GLOB NSR_PYTHON_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/nsr_bullet/*.py")

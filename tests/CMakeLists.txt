@@ -69,13 +69,16 @@ set(NSR_TEST_LABELS_kill_resume_test slow)
 set(NSR_TEST_LABELS_rl_mpi_equivalence_test mpi)
 
 # ---------------------------------------------------------------------------------------------
-# Suites (each folder only once it has a CMakeLists.txt)
+# Suites, one per code folder; tests/render/ only where render/ is built (NSR_WITH_RENDER)
 # ---------------------------------------------------------------------------------------------
-foreach(suite IN ITEMS sim rl experiments render fuzz install)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt")
-    add_subdirectory(${suite})
-  endif()
-endforeach()
+add_subdirectory(sim)
+add_subdirectory(rl)
+add_subdirectory(experiments)
+if(NSR_WITH_RENDER)
+  add_subdirectory(render)
+endif()
+add_subdirectory(fuzz)
+add_subdirectory(install)
 
 # The target nsr_threads_tests builds only the executables of the tests labelled threads (the
 # ThreadSanitizer run builds just these: scripts/run_sanitizer_tests.sh thread).
@@ -101,8 +104,9 @@ if(NSR_BUILD_PYTHON)
              COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${test_file}"
              WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
     # pytest exits with 5 when it collects nothing: test_gymnasium.py without gymnasium.
+    # NSR_WITH_RENDER (ON or OFF): which of the render() tests apply (tests/python/conftest.py).
     set_tests_properties(python/${test_name} PROPERTIES
-      ENVIRONMENT "PYTHONPATH=${NSR_PYTHON_PATH};NSR_BINARY=$<TARGET_FILE:nsr>"
+      ENVIRONMENT "PYTHONPATH=${NSR_PYTHON_PATH};NSR_BINARY=$<TARGET_FILE:nsr>;NSR_WITH_RENDER=$<IF:$<BOOL:${NSR_WITH_RENDER}>,ON,OFF>"
       SKIP_RETURN_CODE 5
       LABELS python)
   endforeach()

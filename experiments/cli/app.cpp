@@ -18,6 +18,7 @@
 #include "experiments/cli/demo_command.h"
 #include "experiments/cli/eval_command.h"
 #include "experiments/cli/fk_command.h"
+#include "experiments/cli/no_rendering_command.h"
 #include "experiments/cli/plot_command.h"
 #include "experiments/cli/render_command.h"
 #include "experiments/cli/reproduce_command.h"
@@ -26,6 +27,7 @@
 #include "experiments/cli/sweep_command.h"
 #include "experiments/cli/train_command.h"
 #include "experiments/experiment_config.h"
+#include "experiments/rendering.h"
 
 namespace nsr::cli {
 namespace {
@@ -101,10 +103,17 @@ int run_nsr_unguarded(int argc, char** argv, std::ostream& out, std::ostream& er
   train_args.interactive = &out == &std::cout && isatty(STDOUT_FILENO);
   SweepArguments sweep_args;
   CLI::App* const sweep = add_sweep_command(app, sweep_args);
+  // The commands that need rendering: in a build without it (NSR_WITH_RENDER=OFF) listed all
+  // the same, each refusing in one line (cli/no_rendering_command.h).
+#if NSR_WITH_RENDER
   SnapshotArguments snapshot_args;
   CLI::App* const snapshot = add_snapshot_command(app, snapshot_args);
   RenderArguments render_args;
   CLI::App* const render = add_render_command(app, render_args);
+#else
+  CLI::App* const snapshot = add_no_rendering_command(app, "snapshot", kSnapshotSummary);
+  CLI::App* const render = add_no_rendering_command(app, "render", kRenderSummary);
+#endif
   ReproduceArguments reproduce_args;
   CLI::App* const reproduce = add_reproduce_command(app, reproduce_args);
   EvalArguments eval_args;
@@ -116,8 +125,8 @@ int run_nsr_unguarded(int argc, char** argv, std::ostream& out, std::ostream& er
 
   app.add_flag("--version")
       ->description(
-          "print the version, the commit it was built from, the build type and the instruction "
-          "set");
+          "print the version, the commit it was built from, the build type, the instruction "
+          "set and whether it has rendering");
   if (argc == 2 && std::string_view(argv[1]) == "--version") {
     out << experiments::build_description() << '\n';
     return 0;
@@ -160,8 +169,12 @@ int run_nsr_unguarded(int argc, char** argv, std::ostream& out, std::ostream& er
     if (train->parsed()) return run_train_command(train_args, out, err);
     if (sweep->parsed()) return run_sweep_command(sweep_args, out, err);
     if (reproduce->parsed()) return run_reproduce_command(reproduce_args, out, err);
+#if NSR_WITH_RENDER
     if (snapshot->parsed()) return run_snapshot_command(snapshot_args, out);
     if (render->parsed()) return run_render_command(render_args, out);
+#else
+    if (snapshot->parsed() || render->parsed()) run_no_rendering_command();
+#endif
     if (eval->parsed()) return run_eval_command(eval_args, out);
     if (plot->parsed()) return run_plot_command(plot_args, out, err);
     if (campaign->parsed()) return run_campaign_command(campaign_args, out, err);

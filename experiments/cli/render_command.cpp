@@ -27,8 +27,7 @@ constexpr int kMaxVideoSize = 4096;
 }  // namespace
 
 CLI::App* add_render_command(CLI::App& app, RenderArguments& args) {
-  CLI::App* render = app.add_subcommand(
-      "render", "Render episodes of a trained (or scripted/random) policy to an MP4 video");
+  CLI::App* render = app.add_subcommand("render", kRenderSummary);
   render->add_option("checkpoint", args.checkpoint, "a run's checkpoint.ckpt or its run folder");
   render->add_option("--env", args.env, "task id, for --policy without a checkpoint");
   render->add_option("--policy", args.policy, "scripted (default) or random, without a checkpoint");

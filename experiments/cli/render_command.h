@@ -30,6 +30,11 @@ struct RenderArguments {
   std::string out;                        // --out FILE.mp4
 };
 
+// The command's one-line description in `nsr --help` (also that of its refusal in a build
+// without rendering, cli/no_rendering_command.h).
+inline constexpr const char* kRenderSummary =
+    "Render episodes of a trained (or scripted/random) policy to an MP4 video";
+
 // Adds the `render` subcommand to `app`, binding its options to `args`.
 CLI::App* add_render_command(CLI::App& app, RenderArguments& args);
 

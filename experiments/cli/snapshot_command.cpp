@@ -45,8 +45,7 @@ render::Camera camera_of(const std::string& name) {
 }  // namespace
 
 CLI::App* add_snapshot_command(CLI::App& app, SnapshotArguments& args) {
-  CLI::App* snapshot =
-      app.add_subcommand("snapshot", "Render the first frame of an episode of a task to a PNG");
+  CLI::App* snapshot = app.add_subcommand("snapshot", kSnapshotSummary);
   snapshot
       ->add_option("--env", args.env,
                    "Task id: FetchReach, FetchPush, FetchPickAndPlace or FetchSlide, optionally "

@@ -21,6 +21,11 @@ struct SnapshotArguments {
   std::string out;                 // --out FILE.png
 };
 
+// The command's one-line description in `nsr --help` (also that of its refusal in a build
+// without rendering, cli/no_rendering_command.h).
+inline constexpr const char* kSnapshotSummary =
+    "Render the first frame of an episode of a task to a PNG";
+
 // Adds the `snapshot` subcommand to `app`, binding its options to `args` (which must outlive
 // `app`).
 CLI::App* add_snapshot_command(CLI::App& app, SnapshotArguments& args);

@@ -5,7 +5,9 @@
 #include <stdexcept>
 
 #include "python/bindings/array_checks.h"
+#if NSR_WITH_RENDER
 #include "render/scene_renderer.h"
+#endif
 
 namespace nsr::python {
 
@@ -105,6 +107,7 @@ py::array_t<double> PythonFetchEnv::compute_reward(const py::object& achieved,
 }
 
 py::array_t<std::uint8_t> PythonFetchEnv::render() {
+#if NSR_WITH_RENDER
   render::Image image;
   {
     py::gil_scoped_release release;
@@ -116,6 +119,9 @@ py::array_t<std::uint8_t> PythonFetchEnv::render() {
       {py::ssize_t(image.height), py::ssize_t(image.width), py::ssize_t(3)});
   std::memcpy(frame.mutable_data(), image.rgb.data(), image.rgb.size());
   return frame;
+#else
+  throw experiments::NoRenderingError(id() + ": render()");
+#endif
 }
 
 void bind_fetch_env(py::module_& module) {

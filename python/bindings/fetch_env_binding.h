@@ -1,7 +1,8 @@
 #pragma once
 // nsr_bullet._core.FetchEnv: one Fetch task (sim::FetchEnv) for Python, stepped with the GIL
 // released, its observations as new float64 numpy arrays, frames from the project's OSMesa
-// renderer. The Gymnasium layer (nsr_bullet/envs.py) wraps it.
+// renderer (in a build with rendering, experiments/rendering.h). The Gymnasium layer
+// (nsr_bullet/envs.py) wraps it.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -10,6 +11,7 @@
 #include <mutex>
 #include <string>
 
+#include "experiments/rendering.h"
 #include "render/camera.h"
 #include "sim/fetch_env.h"
 
@@ -40,7 +42,9 @@ class PythonFetchEnv {
   // Rewards of goal pairs (goal_rewards): the C++ env's own reward, pair by pair.
   pybind11::array_t<double> compute_reward(const pybind11::object& achieved,
                                            const pybind11::object& desired) const;
-  // The current scene as an RGB uint8 array (height, width, 3).
+  // The current scene as an RGB uint8 array (height, width, 3). In a build without rendering
+  // it throws experiments::NoRenderingError (RuntimeError: "FetchPush: render(): this build has
+  // no rendering (configured with -DNSR_WITH_RENDER=OFF); reconfigure with ...").
   pybind11::array_t<std::uint8_t> render();
 
   const std::string& id() const { return env_->config().id; }
@@ -63,7 +67,9 @@ class PythonFetchEnv {
   int render_width_;
   int render_height_;
   render::Camera camera_;
+#if NSR_WITH_RENDER
   std::unique_ptr<render::SceneRenderer> renderer_;  // made by the first render()
+#endif
 };
 
 // Registers FetchEnv in the module.

@@ -11,6 +11,7 @@
 
 #include "experiments/cli/app.h"
 #include "experiments/cli/demo_command.h"
+#include "experiments/rendering.h"
 #include "tests/experiments/run_in_process.h"
 
 namespace nsr::cli {
@@ -56,6 +57,9 @@ TEST(CliTest, HelpExitsZeroAndListsCommands) {
   EXPECT_EQ(result.exit_code, 0);
   EXPECT_NE(result.out.find("fk"), std::string::npos) << result.out;
   EXPECT_NE(result.out.find("demo"), std::string::npos) << result.out;
+  // The commands that need rendering are listed also in a build without it.
+  EXPECT_NE(result.out.find("snapshot"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("render"), std::string::npos) << result.out;
   EXPECT_TRUE(result.err.empty()) << result.err;
 }
 
@@ -71,9 +75,9 @@ TEST(CliTest, CommandHelpExitsZeroAndListsOptions) {
 }
 
 // nsr --version: one line with the version, the commit fixed at build time (12 hex digits, or
-// "unknown" outside a git checkout; "(dirty)" when tracked files differed), the build type and
-// the instruction set.
-TEST(CliTest, VersionNamesCommitBuildTypeAndInstructionSet) {
+// "unknown" outside a git checkout; "(dirty)" when tracked files differed), the build type, the
+// instruction set and whether the build has rendering (NSR_WITH_RENDER).
+TEST(CliTest, VersionNamesCommitBuildTypeInstructionSetAndRendering) {
   const RunResult result = run({"--version"});
   EXPECT_EQ(result.exit_code, 0);
   EXPECT_TRUE(result.err.empty()) << result.err;
@@ -86,6 +90,8 @@ TEST(CliTest, VersionNamesCommitBuildTypeAndInstructionSet) {
       (commit.size() == 12 && commit.find_first_not_of("0123456789abcdef") == std::string::npos))
       << text;
   EXPECT_NE(text.find(", x86-64"), std::string::npos) << text;  // after the build type
+  const std::string rendering = NSR_WITH_RENDER ? "), rendering: yes\n" : "), rendering: no\n";
+  EXPECT_TRUE(text.ends_with(rendering)) << text;
 }
 
 TEST(CliTest, NoCommandPrintsHelpAndFails) {

@@ -2,7 +2,8 @@
 // PNG or an MP4 cannot be written, the command stops with a one-line error naming the file and
 // exit status 1, every file that was there before is intact, and the previous checkpoint still
 // loads: `nsr train --resume` continues once the fault is gone, to the same files as an
-// uninterrupted run (but for the wall-clock fields, tests/experiments/fault_injection.h).
+// uninterrupted run (but for the wall-clock fields, tests/experiments/fault_injection.h). The
+// PNG and MP4 tests only in a build with rendering (NSR_WITH_RENDER).
 //
 // The faults: a file-size limit (RLIMIT_FSIZE, as `ulimit -f`, with SIGXFSZ ignored, so that a
 // write past it fails with EFBIG as a full disk fails with ENOSPC) set in the child `nsr`
@@ -24,6 +25,7 @@
 #include <vector>
 
 #include "experiments/progress_log.h"
+#include "experiments/rendering.h"
 #include "experiments/run_folder.h"
 #include "experiments/tensorboard_writer.h"
 #include "tests/experiments/child_process.h"
@@ -318,6 +320,7 @@ TEST_F(FullDiskTest, TensorBoardRecordThatCannotBeWrittenStopsTheRunAtACompleteR
   EXPECT_NO_THROW(read_tensorboard_scalars(folder / "tensorboard"));
 }
 
+#if NSR_WITH_RENDER  // a build without rendering refuses videos (no_rendering_command_test)
 TEST_F(FullDiskTest, TrainingVideoThatCannotBeWrittenStopsTheRunAndLeavesNoPartialVideo) {
   ASSERT_NO_FATAL_FAILURE(need_references());
   const fs::path folder = copy_of_one_epoch();
@@ -339,6 +342,7 @@ TEST_F(FullDiskTest, TrainingVideoThatCannotBeWrittenStopsTheRunAndLeavesNoParti
   // Without videos (which do not change the training), it ends as the uninterrupted run.
   resume_to_the_end(folder, {"video_every_epochs=0"});
 }
+#endif  // NSR_WITH_RENDER
 
 TEST_F(FullDiskTest, ReadOnlyRunFolderIsRefusedWithOneLineAndChangesNothing) {
   ASSERT_NO_FATAL_FAILURE(need_references());
@@ -376,8 +380,9 @@ TEST_F(FullDiskTest, ReadOnlyTensorBoardFolderIsRefusedWithOneLine) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Pictures and videos: nsr snapshot (PNG), nsr render (MP4)
+// Pictures and videos: nsr snapshot (PNG), nsr render (MP4), only in a build with rendering
 // ---------------------------------------------------------------------------------------------
+#if NSR_WITH_RENDER
 
 TEST_F(FullDiskTest, PngThatCannotBeWrittenKeepsTheOldPicture) {
   const fs::path picture = root_ / "scene.png";
@@ -415,6 +420,8 @@ TEST_F(FullDiskTest, Mp4ThatCannotBeWrittenKeepsTheOldVideo) {
   expect_one_error_line(refused, "nsr render", video, "");
   EXPECT_EQ(read_text(video), "the old video");
 }
+
+#endif  // NSR_WITH_RENDER
 
 }  // namespace
 }  // namespace nsr::experiments

@@ -18,11 +18,15 @@
 
 #include "experiments/experiment_config.h"
 #include "experiments/progress_log.h"
+#include "experiments/rendering.h"
 #include "experiments/tensorboard_writer.h"
-#include "render/video_encoder.h"
 #include "sim/simulator_fingerprint.h"
 #include "tests/experiments/run_in_process.h"
 #include "tests/experiments/scratch_folder.h"
+
+#if NSR_WITH_RENDER
+#include "render/video_encoder.h"
+#endif
 
 namespace nsr::cli {
 namespace {
@@ -107,13 +111,6 @@ TEST_F(TrainCommandTest, ARunWritesItsFolder) {
       run({"eval", (run_folder() / "checkpoint.ckpt").string(), "--episodes", "3"});
   ASSERT_EQ(evaluation.exit_code, 0) << evaluation.err;
   EXPECT_EQ(evaluation.out.rfind("success_rate: ", 0), 0u) << evaluation.out;
-
-  // nsr render of the run folder: its policy's episode as a video.
-  const fs::path video = folder_ / "policy.mp4";
-  const auto rendered =
-      run({"render", run_folder().string(), "--size", "160x120", "--out", video.string()});
-  ASSERT_EQ(rendered.exit_code, 0) << rendered.err;
-  EXPECT_EQ(render::probe_video(video.string()).frame_count, 51);
 
   // A finished run can be extended: more epochs continue from its checkpoint.
   const auto extended = run({"train", "--resume", run_folder().string(), "epochs=3"});
@@ -225,6 +222,32 @@ TEST_F(TrainCommandTest, CtrlCStopsAfterACheckpointAndResumeContinues) {
   EXPECT_NE(text.find("resumed at cycle"), std::string::npos) << text;
 }
 
+// A bad camera list is a config error naming the file and line (also in a build without
+// rendering, which checks the camera names as well).
+TEST_F(TrainCommandTest, BadVideoCameraListIsAConfigErrorWithFileAndLine) {
+  tiny_config(1);
+  const std::string bad = write("bad.yaml", "base: tiny.yaml\nvideo_camera: top,side,top\n");
+  const auto failed = run({"train", bad});
+  EXPECT_EQ(failed.exit_code, 2);
+  EXPECT_EQ(failed.err,
+            "nsr train: error: " + bad + ":2: key 'video_camera': camera 'top' listed twice\n");
+  EXPECT_FALSE(fs::exists(folder_ / "runs"));
+}
+
+// The videos: only in a build with rendering (one without refuses them,
+// no_rendering_command_test).
+#if NSR_WITH_RENDER
+
+// nsr render of a run folder: its policy's episode as a video.
+TEST_F(TrainCommandTest, RenderOfARunFolderIsItsPolicysEpisode) {
+  ASSERT_EQ(run({"train", tiny_config(1), "--quiet"}).exit_code, 0);
+  const fs::path video = folder_ / "policy.mp4";
+  const auto rendered =
+      run({"render", run_folder().string(), "--size", "160x120", "--out", video.string()});
+  ASSERT_EQ(rendered.exit_code, 0) << rendered.err;
+  EXPECT_EQ(render::probe_video(video.string()).frame_count, 51);
+}
+
 // Evaluation videos on the config's schedule, with Gymnasium's RecordVideo names; a failing
 // video stops training unless video_required is false.
 TEST_F(TrainCommandTest, EvaluationVideosOnTheSchedule) {
@@ -263,7 +286,7 @@ TEST_F(TrainCommandTest, EvaluationVideosOnTheSchedule) {
 }
 
 // A camera list: one simulation, one video per camera (the first with Gymnasium's name, the
-// others with "-<camera>"), captioned; a bad list is a config error naming the file and line.
+// others with "-<camera>"), captioned.
 TEST_F(TrainCommandTest, EvaluationVideosOfSeveralCamerasWithCaptions) {
   const auto result = run({"train", tiny_config(1), "video_every_epochs=1",
                            "video_camera=top,default", "video_caption=true"});
@@ -283,13 +306,9 @@ TEST_F(TrainCommandTest, EvaluationVideosOfSeveralCamerasWithCaptions) {
                       ": 1 episodes"),
             std::string::npos)
       << text;
-
-  const std::string bad = write("bad.yaml", "base: tiny.yaml\nvideo_camera: top,side,top\n");
-  const auto failed = run({"train", bad});
-  EXPECT_EQ(failed.exit_code, 2);
-  EXPECT_EQ(failed.err,
-            "nsr train: error: " + bad + ":2: key 'video_camera': camera 'top' listed twice\n");
 }
+
+#endif  // NSR_WITH_RENDER
 
 // A run resumes only with the simulator it was made with (metadata.yaml's fingerprint), unless
 // --any-simulator says so.

@@ -9,4 +9,6 @@ endif()
 add_test(NAME install_test
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh" "${PROJECT_BINARY_DIR}"
                  "${PROJECT_SOURCE_DIR}" ${NSR_INSTALL_TEST_PYTHON})
-set_tests_properties(install_test PROPERTIES TIMEOUT 600)
+# NSR_WITH_RENDER (ON or OFF): whether the installed nsr makes a snapshot or refuses it.
+set_tests_properties(install_test PROPERTIES TIMEOUT 600
+  ENVIRONMENT "NSR_WITH_RENDER=$<IF:$<BOOL:${NSR_WITH_RENDER}>,ON,OFF>")

@@ -5,11 +5,15 @@
 # URDF is named in their error; NSR_BULLET_DATA_DIR overrides it); the public headers are under
 # include/nsr_bullet/ and nothing of tests/ is; a tiny external CMake project finds the package,
 # links nsr_bullet::sim and steps FetchPush; the installed Python package imports and steps.
-# Usage: install_test.sh BUILD_DIR SOURCE_DIR [PYTHON]
+# With NSR_WITH_RENDER=OFF in the environment (a build without rendering; ctest sets it) the
+# installed `nsr snapshot` must refuse in one line instead, and nothing of render/ but
+# render/camera.h may be installed.
+# Usage: [NSR_WITH_RENDER=ON|OFF] install_test.sh BUILD_DIR SOURCE_DIR [PYTHON]
 set -euo pipefail
 build=$1
 source=$2
 python=${3:-}
+with_render=${NSR_WITH_RENDER:-ON}
 unset NSR_BULLET_DATA_DIR
 scratch=$(mktemp -d /tmp/nsr_install_test.XXXXXX)
 trap 'rm -rf "$scratch"' EXIT
@@ -25,6 +29,17 @@ for path in bin/nsr lib/libnsr_sim.a lib/libnsr_rl.a include/nsr_bullet/sim/fetc
 done
 [ -z "$(find "$prefix/include" -path '*tests*' -print -quit)" ] || fail "tests/ headers installed"
 [ -z "$(find "$prefix/include" -path '*cli*' -print -quit)" ] || fail "cli/ headers installed"
+if [ "$with_render" = OFF ]; then
+  [ ! -e "$prefix/lib/libnsr_render.a" ] || fail "libnsr_render.a installed without rendering"
+  [ "$(cd "$prefix/include/nsr_bullet/render" && echo *)" = "camera.h" ] \
+    || fail "render/ headers other than camera.h installed without rendering"
+  [ ! -e "$prefix/include/nsr_bullet/experiments/episode_video.h" ] \
+    || fail "experiments/episode_video.h installed without rendering"
+  ! grep -q "nsr_bullet::render" "$prefix/lib/cmake/nsr_bullet/nsr_bulletTargets.cmake" \
+    || fail "nsr_bullet::render exported without rendering"
+else
+  [ -e "$prefix/lib/libnsr_render.a" ] || fail "lib/libnsr_render.a is not installed"
+fi
 
 # --- The installed program, from another folder, also after the prefix moved ---------------
 mkdir "$scratch/elsewhere"
@@ -34,9 +49,19 @@ cd "$scratch/elsewhere"
 grep -q "success_rate: 1.0000" rollout.txt || fail "installed nsr rollout: $(cat rollout.txt)"
 mv "$prefix" "$scratch/moved"
 prefix=$scratch/moved
-"$prefix/bin/nsr" snapshot --env FetchPush --size 160x120 --out snapshot.png \
-  > snapshot.txt 2>&1 || fail "installed nsr snapshot: $(cat snapshot.txt)"
-[ "$(head -c 4 snapshot.png | od -An -tx1 | tr -d ' ')" = "89504e47" ] || fail "no PNG written"
+if [ "$with_render" = OFF ]; then
+  if "$prefix/bin/nsr" snapshot --env FetchPush --size 160x120 --out snapshot.png \
+       > snapshot.txt 2>&1; then
+    fail "installed nsr snapshot ran without rendering"
+  fi
+  [ "$(wc -l < snapshot.txt)" = 1 ] && grep -q "^nsr snapshot: error: this build has no rendering" \
+    snapshot.txt || fail "installed nsr snapshot without rendering: $(cat snapshot.txt)"
+  [ ! -e snapshot.png ] || fail "a PNG written without rendering"
+else
+  "$prefix/bin/nsr" snapshot --env FetchPush --size 160x120 --out snapshot.png \
+    > snapshot.txt 2>&1 || fail "installed nsr snapshot: $(cat snapshot.txt)"
+  [ "$(head -c 4 snapshot.png | od -An -tx1 | tr -d ' ')" = "89504e47" ] || fail "no PNG written"
+fi
 "$prefix/bin/nsr" rollout --env FetchReach --episodes 1 > moved.txt || fail "moved prefix"
 
 # It reads the installed data: a broken installed URDF is what it names ...

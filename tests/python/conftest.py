@@ -11,6 +11,13 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
+# Whether the build under test has rendering (CMake's NSR_WITH_RENDER, which ctest passes as
+# NSR_WITH_RENDER=ON or OFF; ON when unset): FetchEnv.render() draws frames, or raises
+# RuntimeError in a build configured with -DNSR_WITH_RENDER=OFF.
+WITH_RENDER = os.environ.get("NSR_WITH_RENDER", "ON").upper() not in ("OFF", "0", "NO", "FALSE")
+needs_rendering = pytest.mark.skipif(not WITH_RENDER, reason="built with -DNSR_WITH_RENDER=OFF")
+without_rendering = pytest.mark.skipif(WITH_RENDER, reason="built with rendering")
+
 
 @pytest.fixture(scope="session")
 def nsr_binary():

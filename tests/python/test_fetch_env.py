@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import nsr_bullet
-from conftest import random_actions, write_action_file
+from conftest import needs_rendering, random_actions, without_rendering, write_action_file
 
 TASKS = ("FetchReach", "FetchPush", "FetchPickAndPlace", "FetchSlide")
 
@@ -134,6 +134,7 @@ def test_reset_options_are_the_rollout_overrides():
         nsr_bullet.FetchEnv("FetchReach").reset(options={"object_xy": [1.3, 0.7]})
 
 
+@needs_rendering
 def test_render_gives_rgb_frames():
     env = nsr_bullet.FetchEnv("FetchPush", render_mode="rgb_array", width=96, height=64,
                               camera="front")
@@ -144,6 +145,21 @@ def test_render_gives_rgb_frames():
     assert np.array_equal(frame, env.render())
     env.step(np.array([1.0, 0.0, 0.0, 0.0]))
     assert not np.array_equal(frame, env.render())
+    with pytest.warns(UserWarning, match="render_mode"):
+        assert nsr_bullet.FetchEnv("FetchPush").render() is None
+
+
+@without_rendering
+def test_render_without_rendering_raises_one_line():
+    env = nsr_bullet.FetchEnv("FetchPush", render_mode="rgb_array", width=96, height=64,
+                              camera="front")
+    env.reset(seed=0)
+    with pytest.raises(RuntimeError) as e:
+        env.render()
+    assert one_line(e) == (
+        "FetchPush: render(): this build has no rendering (configured with "
+        "-DNSR_WITH_RENDER=OFF); reconfigure with -DNSR_WITH_RENDER=ON to make images and videos")
+    env.step(np.array([1.0, 0.0, 0.0, 0.0]))  # the env goes on
     with pytest.warns(UserWarning, match="render_mode"):
         assert nsr_bullet.FetchEnv("FetchPush").render() is None
 

@@ -9,6 +9,7 @@ import pytest
 gymnasium = pytest.importorskip("gymnasium")
 
 import nsr_bullet  # noqa: E402  (after the skip)
+from conftest import WITH_RENDER  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 
@@ -16,9 +17,10 @@ from gymnasium.utils.env_checker import check_env  # noqa: E402
 def test_check_env_passes_without_warnings(task):
     assert isinstance(nsr_bullet.FetchEnv(task), gymnasium.Env)
     # Through gymnasium.make, so that the env has a spec and check_env tests everything
-    # (determinism of the observations, the other render modes).
-    env = gymnasium.make(f"nsr_bullet/{task}-v0", render_mode="rgb_array", width=64,
-                         height=48).unwrapped
+    # (determinism of the observations, the other render modes; frames only where the build has
+    # rendering).
+    env = gymnasium.make(f"nsr_bullet/{task}-v0", render_mode="rgb_array" if WITH_RENDER else None,
+                         width=64, height=48).unwrapped
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         check_env(env)
