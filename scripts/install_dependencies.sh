@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages nsr-bullet needs to build and test, and only those that are
 # missing (apt-get update runs only when something is). Runs as root, or through sudo.
+# `NSR_WITH_RENDER=OFF bash scripts/install_dependencies.sh` leaves out the packages of the
+# rendering (OSMesa, FFmpeg, libpng), for a build configured with -DNSR_WITH_RENDER=OFF.
 set -euo pipefail
 
 # ---------------------------------------------------------------------------------------------
@@ -17,12 +19,6 @@ packages=(
   libtinyxml-dev    # the XML parser under urdfdom (error positions)
   libassimp-dev     # mesh loading
   libccd-dev        # MPR convex collision, as MuJoCo collides the Slide puck (sim/mujoco_convex_collision)
-  libosmesa6-dev    # off-screen OpenGL on the CPU (render/)
-  libpng-dev        # PNG output (render/)
-  libavcodec-dev    # H.264 encoding and decoding of episode videos (render/video_encoder)
-  libavformat-dev   # MP4 muxing and demuxing (render/video_encoder)
-  libswscale-dev    # RGB24 to YUV420P conversion (render/video_encoder)
-  libavutil-dev     # FFmpeg's utilities (render/video_encoder)
   libyaml-cpp-dev
   libcli11-dev      # the nsr command line
   libgtest-dev
@@ -37,6 +33,19 @@ packages=(
   python3-pybind11    # its C++ bindings
   python3-pytest      # its tests (tests/python)
 )
+# The rendering (render/, CMake option NSR_WITH_RENDER, ON by default).
+render_packages=(
+  libosmesa6-dev    # off-screen OpenGL on the CPU (render/)
+  libpng-dev        # PNG output (render/)
+  libavcodec-dev    # H.264 encoding and decoding of episode videos (render/video_encoder)
+  libavformat-dev   # MP4 muxing and demuxing (render/video_encoder)
+  libswscale-dev    # RGB24 to YUV420P conversion (render/video_encoder)
+  libavutil-dev     # FFmpeg's utilities (render/video_encoder)
+)
+case "${NSR_WITH_RENDER:-ON}" in
+  OFF|off|0|NO|no|FALSE|false) echo "install_dependencies: NSR_WITH_RENDER=OFF: not the rendering's packages" ;;
+  *) packages+=("${render_packages[@]}") ;;
+esac
 
 # ---------------------------------------------------------------------------------------------
 # What is missing
