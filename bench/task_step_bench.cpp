@@ -20,11 +20,7 @@
 #include <string>
 
 #include "sim/fetch_env.h"
-
-#if __has_include("sim/vector_env.h")
 #include "sim/vector_env.h"
-#define NSR_HAVE_VECTOR_ENV 1
-#endif
 
 namespace {
 
@@ -131,7 +127,6 @@ BENCHMARK_CAPTURE(BM_TaskStep, FetchSlide_approximate, std::string("FetchSlide")
     ->MinTime(3.0)
     ->UseRealTime();
 
-#ifdef NSR_HAVE_VECTOR_ENV
 // FetchPush, 2 envs stepped together on state.range(0) threads; one iteration steps both, a
 // reset of both every 50 iterations. Counts env steps of all envs per wall-clock second.
 void BM_VectorPush2Envs(benchmark::State& state) {
@@ -160,7 +155,6 @@ BENCHMARK(BM_VectorPush2Envs)
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(3.0)
     ->UseRealTime();
-#endif
 
 }  // namespace
 

@@ -24,6 +24,7 @@ packages=(
   libswscale-dev    # RGB24 to YUV420P conversion (render/video_encoder)
   libavutil-dev     # FFmpeg's utilities (render/video_encoder)
   libyaml-cpp-dev
+  clang-format      # the format check of the C++ (scripts/check_format.sh)
   libcli11-dev      # the nsr command line
   libgtest-dev
   libgmock-dev

@@ -145,6 +145,19 @@ class Loader {
   };
   // Registers the colliders with the world's MuJoCo contacts, with their bodies' invweight0.
   void register_mujoco_contacts(RobotModel& model, std::vector<MujocoCollider>& colliders);
+  // The first bodies: the root link's, or with options_.base_slide_joints a massless fixed root
+  // and MuJoCo's three base slides; returns the index of the body the root link is on.
+  int add_base_bodies(const urdf::Link& root);
+  // Adds body b's frames and visuals to the model, and its joint (with its limit constraint).
+  void add_frames_visuals_and_joint(RobotModel& model, btMultiBody& multibody, std::size_t b);
+  // Makes body b's collider (nullptr for a body without collision elements) and adds it to the
+  // world and the model; a collider with MuJoCo contacts is also appended to mujoco_colliders.
+  btMultiBodyLinkCollider* add_collider(RobotModel& model, btMultiBody& multibody, std::size_t b,
+                                        std::vector<MujocoCollider>& mujoco_colliders);
+  // Excludes parent-child bodies' colliders from colliding, then options_'s named pairs.
+  void exclude_collision_pairs(
+      const RobotModel& model, const std::vector<btMultiBodyLinkCollider*>& collider_of_body,
+      const std::map<std::string, const btCollisionObject*>& collider_of_link);
 
   std::string path_;
   PhysicsWorld& world_;
@@ -519,6 +532,10 @@ btMultiBody* Loader::build_multibody(RobotModel& model) {
   return multibody;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The whole load
+// ---------------------------------------------------------------------------------------------
+
 std::unique_ptr<RobotModel> Loader::load() {
   const urdf::ModelInterfaceSharedPtr urdf_model = parse();
   const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
@@ -527,152 +544,186 @@ std::unique_ptr<RobotModel> Loader::load() {
     if (!urdf_model->getJoint(name))
       fail("joint '" + name + "'", "origin override for a joint the URDF does not have");
 
-  Body base;
-  base.primary_link = root->name;
-  int root_body = 0;
-  if (options_.base_slide_joints) {
-    // A massless fixed root at X_WRoot, two massless slide bodies (x, y), then the root link on
-    // the z slide: MuJoCo's three slide joints of one body.
-    base.primary_link.clear();
-    bodies_.push_back(std::move(base));
-    for (int axis = 0; axis < 3; ++axis) {
-      auto joint = std::make_shared<urdf::Joint>();
-      joint->name = std::string("base_slide_") + "xyz"[axis];
-      joint->type = urdf::Joint::PRISMATIC;
-      joint->axis = urdf::Vector3(axis == 0, axis == 1, axis == 2);
-      joint->dynamics = std::make_shared<urdf::JointDynamics>();
-      joint->dynamics->damping = options_.base_slide_damping;
-      base_slides_.push_back(joint);
-      Body slide;
-      slide.primary_link = axis < 2 ? joint->name : root->name;
-      slide.parent_body = root_body;
-      slide.joint = joint.get();
-      bodies_.push_back(std::move(slide));
-      root_body = static_cast<int>(bodies_.size()) - 1;
-    }
-  } else {
-    bodies_.push_back(std::move(base));
-  }
+  // The tree of bodies, each link merged into the body of the joint above it.
+  const int root_body = add_base_bodies(*root);
   collect(*root, root_body, Eigen::Isometry3d::Identity());
   for (Body& body : bodies_) compute_inertial_frame(body, "link '" + body.primary_link + "'");
 
   auto model = std::make_unique<RobotModel>(world_, urdf_model->getName());
   btMultiBody* multibody = build_multibody(*model);
-  btMultiBodyDynamicsWorld& bullet = world_.bullet_world();
 
-  // Frames, joints and visuals.
+  // Frames, visuals, joints and colliders, body by body.
   std::map<std::string, const btCollisionObject*> collider_of_link;
   std::vector<btMultiBodyLinkCollider*> collider_of_body(bodies_.size(), nullptr);
   std::vector<MujocoCollider> mujoco_colliders;
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const Body& body = bodies_[b];
-    const int link = static_cast<int>(b) - 1;
-    const int first_frame = static_cast<int>(model->frames().size());
-    for (const auto& [frame_name, X_LF] : body.frames)
-      model->add_frame(FrameInfo{frame_name, link, body.X_LI.inverse() * X_LF});
-    for (const auto& [frame_slot, visual] : body.visuals) {
-      VisualInfo info = visual;
-      info.frame = first_frame + frame_slot;
-      model->add_visual(info);
-    }
-    if (body.joint != nullptr) {
-      const urdf::Joint& joint = *body.joint;
-      JointInfo info;
-      info.name = joint.name;
-      info.type = joint.type == urdf::Joint::PRISMATIC    ? JointType::kPrismatic
-                  : joint.type == urdf::Joint::CONTINUOUS ? JointType::kContinuous
-                                                          : JointType::kRevolute;
-      info.bullet_link = link;
-      info.velocity_index = 6 + multibody->getLink(link).m_dofOffset;
-      if (joint.limits && info.type != JointType::kContinuous) {
-        info.has_limits = true;
-        info.lower = joint.limits->lower;
-        info.upper = joint.limits->upper;
-        info.effort = joint.limits->effort;
-      }
-      if (joint.dynamics) info.damping = joint.dynamics->damping;
-      if (auto o = options_.joint_overrides.find(joint.name); o != options_.joint_overrides.end()) {
-        if (!info.has_limits)
-          fail("joint '" + joint.name + "'", "override of a joint without limits");
-        info.lower = o->second.lower;
-        info.upper = o->second.upper;
-        info.damping = o->second.damping;
-      }
-      info.soft_limits = info.has_limits && options_.soft_limit_joints.count(joint.name) > 0;
-      model->add_joint(info);
-      if (info.has_limits) {
-        if (info.lower > info.upper)
-          fail("joint '" + joint.name + "'", "lower limit above upper limit");
-        if (!info.soft_limits)
-          model->add_constraint(
-              new JointLimitConstraint(*model, link, info.velocity_index, info.lower, info.upper));
-      }
-    }
+    add_frames_visuals_and_joint(*model, *multibody, b);
+    collider_of_body[b] = add_collider(*model, *multibody, b, mujoco_colliders);
+    if (collider_of_body[b] == nullptr) continue;
+    for (const auto& [frame_name, X_LF] : bodies_[b].frames)
+      collider_of_link[frame_name] = collider_of_body[b];
+  }
+  exclude_collision_pairs(*model, collider_of_body, collider_of_link);
 
-    // One collider per body, its shapes placed relative to the inertial frame I: a lone mesh
-    // becomes a convex hull with its vertices moved into I (no compound: compound pairs cost
-    // Bullet several times more per substep); anything else a compound of its elements.
-    if (body.collisions.empty()) continue;
-    const Eigen::Isometry3d X_IL = body.X_LI.inverse();
-    btCollisionShape* shape = nullptr;
-    if (body.collisions.size() == 1 &&
-        body.collisions[0].geometry.kind == GeometryInfo::Kind::kMesh) {
-      shape = world_.own_shape(make_shape(body.collisions[0], X_IL * body.collisions[0].X_LG));
-    } else {
-      auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
+  model->update_kinematics();
+  register_mujoco_contacts(*model, mujoco_colliders);
+  return model;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Its parts
+// ---------------------------------------------------------------------------------------------
+
+int Loader::add_base_bodies(const urdf::Link& root) {
+  Body base;
+  base.primary_link = root.name;
+  if (!options_.base_slide_joints) {
+    bodies_.push_back(std::move(base));
+    return 0;
+  }
+  // A massless fixed root at X_WRoot, two massless slide bodies (x, y), then the root link on
+  // the z slide: MuJoCo's three slide joints of one body.
+  int root_body = 0;
+  base.primary_link.clear();
+  bodies_.push_back(std::move(base));
+  for (int axis = 0; axis < 3; ++axis) {
+    auto joint = std::make_shared<urdf::Joint>();
+    joint->name = std::string("base_slide_") + "xyz"[axis];
+    joint->type = urdf::Joint::PRISMATIC;
+    joint->axis = urdf::Vector3(axis == 0, axis == 1, axis == 2);
+    joint->dynamics = std::make_shared<urdf::JointDynamics>();
+    joint->dynamics->damping = options_.base_slide_damping;
+    base_slides_.push_back(joint);
+    Body slide;
+    slide.primary_link = axis < 2 ? joint->name : root.name;
+    slide.parent_body = root_body;
+    slide.joint = joint.get();
+    bodies_.push_back(std::move(slide));
+    root_body = static_cast<int>(bodies_.size()) - 1;
+  }
+  return root_body;
+}
+
+void Loader::add_frames_visuals_and_joint(RobotModel& model, btMultiBody& multibody,
+                                          std::size_t b) {
+  const Body& body = bodies_[b];
+  const int link = static_cast<int>(b) - 1;
+  const int first_frame = static_cast<int>(model.frames().size());
+  for (const auto& [frame_name, X_LF] : body.frames)
+    model.add_frame(FrameInfo{frame_name, link, body.X_LI.inverse() * X_LF});
+  for (const auto& [frame_slot, visual] : body.visuals) {
+    VisualInfo info = visual;
+    info.frame = first_frame + frame_slot;
+    model.add_visual(info);
+  }
+  if (body.joint == nullptr) return;
+
+  const urdf::Joint& joint = *body.joint;
+  JointInfo info;
+  info.name = joint.name;
+  info.type = joint.type == urdf::Joint::PRISMATIC    ? JointType::kPrismatic
+              : joint.type == urdf::Joint::CONTINUOUS ? JointType::kContinuous
+                                                      : JointType::kRevolute;
+  info.bullet_link = link;
+  info.velocity_index = 6 + multibody.getLink(link).m_dofOffset;
+  if (joint.limits && info.type != JointType::kContinuous) {
+    info.has_limits = true;
+    info.lower = joint.limits->lower;
+    info.upper = joint.limits->upper;
+    info.effort = joint.limits->effort;
+  }
+  if (joint.dynamics) info.damping = joint.dynamics->damping;
+  if (auto o = options_.joint_overrides.find(joint.name); o != options_.joint_overrides.end()) {
+    if (!info.has_limits) fail("joint '" + joint.name + "'", "override of a joint without limits");
+    info.lower = o->second.lower;
+    info.upper = o->second.upper;
+    info.damping = o->second.damping;
+  }
+  info.soft_limits = info.has_limits && options_.soft_limit_joints.count(joint.name) > 0;
+  model.add_joint(info);
+  if (info.has_limits) {
+    if (info.lower > info.upper)
+      fail("joint '" + joint.name + "'", "lower limit above upper limit");
+    if (!info.soft_limits)
+      model.add_constraint(
+          new JointLimitConstraint(model, link, info.velocity_index, info.lower, info.upper));
+  }
+}
+
+btMultiBodyLinkCollider* Loader::add_collider(RobotModel& model, btMultiBody& multibody,
+                                              std::size_t b,
+                                              std::vector<MujocoCollider>& mujoco_colliders) {
+  const Body& body = bodies_[b];
+  const int link = static_cast<int>(b) - 1;
+  if (body.collisions.empty()) return nullptr;
+
+  // One collider per body, its shapes placed relative to the inertial frame I: a lone mesh
+  // becomes a convex hull with its vertices moved into I (no compound: compound pairs cost
+  // Bullet several times more per substep); anything else a compound of its elements.
+  const Eigen::Isometry3d X_IL = body.X_LI.inverse();
+  btCollisionShape* shape = nullptr;
+  if (body.collisions.size() == 1 &&
+      body.collisions[0].geometry.kind == GeometryInfo::Kind::kMesh) {
+    shape = world_.own_shape(make_shape(body.collisions[0], X_IL * body.collisions[0].X_LG));
+  } else {
+    auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
+    for (const CollisionElement& element : body.collisions) {
+      btCollisionShape* child =
+          world_.own_shape(make_shape(element, Eigen::Isometry3d::Identity()));
+      compound->addChildShape(to_bullet(Eigen::Isometry3d(X_IL * element.X_LG)), child);
+    }
+    shape = world_.own_shape(std::move(compound));
+  }
+  auto* collider = new btMultiBodyLinkCollider(&multibody, link);
+  collider->setCollisionShape(shape);
+
+  // Its surface: Bullet's friction and restitution, and MuJoCo's contact parameters.
+  const SurfaceProperties& surface = options_.link_surfaces.count(body.primary_link)
+                                         ? options_.link_surfaces.at(body.primary_link)
+                                         : options_.default_surface;
+  collider->setFriction(surface.sliding_friction);
+  collider->setSpinningFriction(surface.torsional_friction_m);
+  collider->setRollingFriction(surface.rolling_friction_m);
+  collider->setRestitution(surface.restitution);
+  if (surface.mujoco_contact) {
+    // MuJoCo's parameters per geom: a compound's children keep their own links' materials.
+    MujocoCollider entry{collider, link, {}, {}};
+    entry.body.geom.material = *surface.mujoco_contact;
+    entry.body.geom.box =
+        body.collisions.size() == 1 && body.collisions[0].geometry.kind == GeometryInfo::Kind::kBox;
+    entry.geom_links.push_back(body.primary_link);
+    if (shape->isCompound()) {
       for (const CollisionElement& element : body.collisions) {
-        btCollisionShape* child =
-            world_.own_shape(make_shape(element, Eigen::Isometry3d::Identity()));
-        compound->addChildShape(to_bullet(Eigen::Isometry3d(X_IL * element.X_LG)), child);
+        auto it = options_.link_surfaces.find(element.link_name);
+        const bool own = it != options_.link_surfaces.end() && it->second.mujoco_contact;
+        entry.body.parts.push_back({own ? *it->second.mujoco_contact : *surface.mujoco_contact, 0.0,
+                                    element.geometry.kind == GeometryInfo::Kind::kBox});
+        entry.geom_links.push_back(element.link_name);
       }
-      shape = world_.own_shape(std::move(compound));
     }
-    auto* collider = new btMultiBodyLinkCollider(multibody, link);
-    collider->setCollisionShape(shape);
-    const SurfaceProperties& surface = options_.link_surfaces.count(body.primary_link)
-                                           ? options_.link_surfaces.at(body.primary_link)
-                                           : options_.default_surface;
-    collider->setFriction(surface.sliding_friction);
-    collider->setSpinningFriction(surface.torsional_friction_m);
-    collider->setRollingFriction(surface.rolling_friction_m);
-    collider->setRestitution(surface.restitution);
-    if (surface.mujoco_contact) {
-      // MuJoCo's parameters per geom: a compound's children keep their own links' materials.
-      MujocoCollider entry{collider, link, {}, {}};
-      entry.body.geom.material = *surface.mujoco_contact;
-      entry.body.geom.box = body.collisions.size() == 1 &&
-                            body.collisions[0].geometry.kind == GeometryInfo::Kind::kBox;
-      entry.geom_links.push_back(body.primary_link);
-      if (shape->isCompound()) {
-        for (const CollisionElement& element : body.collisions) {
-          auto it = options_.link_surfaces.find(element.link_name);
-          const bool own = it != options_.link_surfaces.end() && it->second.mujoco_contact;
-          entry.body.parts.push_back({own ? *it->second.mujoco_contact : *surface.mujoco_contact,
-                                      0.0, element.geometry.kind == GeometryInfo::Kind::kBox});
-          entry.geom_links.push_back(element.link_name);
-        }
-      }
-      mujoco_colliders.push_back(std::move(entry));
-    }
-    int group = btBroadphaseProxy::DefaultFilter;
-    int mask = btBroadphaseProxy::AllFilter;
-    if (link < 0) {
-      // The fixed base is static: it collides with moving things only.
-      group = btBroadphaseProxy::StaticFilter;
-      mask = btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter;
-      collider->setCollisionFlags(collider->getCollisionFlags() |
-                                  btCollisionObject::CF_STATIC_OBJECT);
-      multibody->setBaseCollider(collider);
-    } else {
-      multibody->getLink(link).m_collider = collider;
-    }
-    bullet.addCollisionObject(collider, group, mask);
-    model->add_collider(collider, link);
-    collider_of_body[b] = collider;
-    for (const auto& [frame_name, X_LF] : body.frames) collider_of_link[frame_name] = collider;
+    mujoco_colliders.push_back(std::move(entry));
   }
 
-  // Collision filtering: parent-child bodies, then the named pairs.
+  // Into the world: the fixed base is static and collides with moving things only.
+  int group = btBroadphaseProxy::DefaultFilter;
+  int mask = btBroadphaseProxy::AllFilter;
+  if (link < 0) {
+    group = btBroadphaseProxy::StaticFilter;
+    mask = btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter;
+    collider->setCollisionFlags(collider->getCollisionFlags() |
+                                btCollisionObject::CF_STATIC_OBJECT);
+    multibody.setBaseCollider(collider);
+  } else {
+    multibody.getLink(link).m_collider = collider;
+  }
+  world_.bullet_world().addCollisionObject(collider, group, mask);
+  model.add_collider(collider, link);
+  return collider;
+}
+
+void Loader::exclude_collision_pairs(
+    const RobotModel& model, const std::vector<btMultiBodyLinkCollider*>& collider_of_body,
+    const std::map<std::string, const btCollisionObject*>& collider_of_link) {
   for (std::size_t b = 1; b < bodies_.size(); ++b) {
     const btCollisionObject* child = collider_of_body[b];
     const btCollisionObject* parent = collider_of_body[bodies_[b].parent_body];
@@ -680,16 +731,12 @@ std::unique_ptr<RobotModel> Loader::load() {
   }
   for (const auto& [first, second] : options_.excluded_collision_pairs) {
     for (const std::string& name : {first, second})
-      if (!model->has_frame(name)) fail("excluded collision pair", "no link named '" + name + "'");
+      if (!model.has_frame(name)) fail("excluded collision pair", "no link named '" + name + "'");
     auto a = collider_of_link.find(first);
     auto b = collider_of_link.find(second);
     if (a != collider_of_link.end() && b != collider_of_link.end())
       world_.exclude_collision_pair(a->second, b->second);
   }
-
-  model->update_kinematics();
-  register_mujoco_contacts(*model, mujoco_colliders);
-  return model;
 }
 
 void Loader::register_mujoco_contacts(RobotModel& model, std::vector<MujocoCollider>& colliders) {

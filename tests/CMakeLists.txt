@@ -3,58 +3,31 @@
 include(GoogleTest)
 
 # ---------------------------------------------------------------------------------------------
-# nsr_add_test(name source...)
+# Labels and timeouts (ctest -L LABEL runs only those tests, -LE LABEL all others;
+# ctest --print-labels lists them)
 # ---------------------------------------------------------------------------------------------
-# Builds the GoogleTest executable `name` from the sources, linked to GTest::gtest_main, and
-# registers its tests with CTest (run from the repository root, so tests can find tests/data/).
-# Link the code under test afterwards: target_link_libraries(name PRIVATE nsr_sim).
-# Its tests get the labels NSR_TEST_LABELS_<name> lists, and those whose names match the
-# regular expression NSR_SLOW_TESTS_<name> also the label slow (below).
-function(nsr_add_test name)
-  if(NOT ARGN)
-    message(FATAL_ERROR "nsr_add_test(${name}): no source files given")
-  endif()
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main)
-  gtest_discover_tests(${name}
-    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
-    DISCOVERY_TIMEOUT 60
-  )
-  if(DEFINED NSR_TEST_LABELS_${name} OR DEFINED NSR_SLOW_TESTS_${name})
-    # gtest_discover_tests' PROPERTIES cannot carry a list (LABELS "a;b" keeps only "a"), so a
-    # second CTest include file, read after the discovered tests, labels every test it listed
-    # in ${name}_TESTS.
-    set(labels_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
-    set(slow_tests "${NSR_SLOW_TESTS_${name}}")
-    if(slow_tests STREQUAL "")
-      set(slow_tests "^$")  # none
-    endif()
-    file(WRITE "${labels_file}"
-         "foreach(nsr_test IN LISTS ${name}_TESTS)\n"
-         "  set(nsr_labels \"${NSR_TEST_LABELS_${name}}\")\n"
-         "  if(nsr_test MATCHES [==[${slow_tests}]==])\n"
-         "    list(APPEND nsr_labels slow)\n"
-         "  endif()\n"
-         "  if(nsr_labels)\n"
-         "    set_tests_properties(\"\${nsr_test}\" PROPERTIES LABELS \"\${nsr_labels}\")\n"
-         "  endif()\n"
-         "endforeach()\n")
-    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_file}")
-    if("threads" IN_LIST NSR_TEST_LABELS_${name})
-      set_property(GLOBAL APPEND PROPERTY NSR_THREADS_TEST_TARGETS ${name})
-    endif()
-  endif()
-endfunction()
+# Every test is either
+#   fast:   under 10 s in the Release build on the project's 2-core reference machine, or
+#   slow:   longer there, or longer than 2 min under ASan+UBSan (learning runs, sweeps and
+#           campaigns of real training, the install test);
+# and may also be
+#   learning: its assertion is that training learns (a success rate or a return reached);
+#   render:   it draws frames or writes PNG or MP4 files (OSMesa, FFmpeg);
+#   threads:  it runs code on several threads or processes at once (the thread pool, the
+#             vector env, the learner's workers, sweeps of child processes):
+#             scripts/run_sanitizer_tests.sh thread runs these under TSan;
+#   mpi:      it runs processes under mpirun;   python: a pytest file of the Python package.
+# Each test also gets a timeout: NSR_FAST_TEST_TIMEOUT or NSR_SLOW_TEST_TIMEOUT seconds, ten
+# times that in a sanitizer build. tests/check_test_registration.py (the test
+# test_registration) fails if a registered test lacks either.
+set(NSR_TEST_TIMEOUT_SCALE 1)
+if(NSR_SANITIZE)
+  set(NSR_TEST_TIMEOUT_SCALE 10)
+endif()
+math(EXPR NSR_FAST_TEST_TIMEOUT "120 * ${NSR_TEST_TIMEOUT_SCALE}")
+math(EXPR NSR_SLOW_TEST_TIMEOUT "900 * ${NSR_TEST_TIMEOUT_SCALE}")
 
-# ---------------------------------------------------------------------------------------------
-# Labels (ctest -L LABEL runs only those tests, -LE LABEL all others; ctest --print-labels)
-# ---------------------------------------------------------------------------------------------
-# threads: the code that runs on several threads (the thread pool, the vector env, the learner's
-#          workers and update threads, training interrupted from another thread, sweeps of
-#          child processes): scripts/run_sanitizer_tests.sh thread runs these under TSan.
-# slow:    the longest tests (learning runs, sweeps and campaigns of real training), which the
-#          ASan+UBSan run of CI leaves out (README, "Tests").
-# mpi:     runs processes under mpirun.   python: the Python package's pytest files.
+# Labels of whole executables: NSR_TEST_LABELS_<executable>.
 set(NSR_TEST_LABELS_rl_thread_pool_test threads)
 set(NSR_TEST_LABELS_vector_env_test threads)
 set(NSR_TEST_LABELS_rl_trainer_test threads)
@@ -63,18 +36,103 @@ set(NSR_TEST_LABELS_rl_checkpoint_test threads)
 set(NSR_TEST_LABELS_rl_training_allocation_test threads)
 set(NSR_TEST_LABELS_train_command_test threads)
 set(NSR_TEST_LABELS_sweep_test threads)
-set(NSR_SLOW_TESTS_rl_trainer_test "^TrainerLearningTest\\.")  # 4-5 min each under ASan here
-set(NSR_TEST_LABELS_fetch_reach_learning_test slow)
-set(NSR_TEST_LABELS_kill_resume_test slow)
-set(NSR_TEST_LABELS_rl_mpi_equivalence_test mpi)
+set(NSR_TEST_LABELS_fetch_reach_learning_test slow learning)
+set(NSR_TEST_LABELS_kill_resume_test slow threads)
+set(NSR_TEST_LABELS_rl_mpi_equivalence_test mpi threads)
+set(NSR_TEST_LABELS_episode_video_test render)
+set(NSR_TEST_LABELS_render_command_test render)
+foreach(render_test IN ITEMS scene_renderer_test snapshot_command_test video_encoder_test
+                             bitmap_font_test caption_test antialiasing_test shared_library_test
+                             osmesa_library_test ffmpeg_library_test)
+  set(NSR_TEST_LABELS_${render_test} render)
+endforeach()
+
+# Labels of some tests of an executable: NSR_<LABEL>_TESTS_<executable>, a regular expression
+# over the test names (slow, learning and render).
+set(NSR_SLOW_TESTS_rl_trainer_test "^TrainerLearningTest\\.")  # 4-5 min each under ASan
+set(NSR_LEARNING_TESTS_rl_trainer_test "^TrainerLearningTest\\.")
+set(NSR_SLOW_TESTS_campaign_command_test
+    "^CampaignCommandTest\\.(KilledCampaignResumesAndCollectsExactlyTheFinishedRuns|RunsInResultsFromThisSimulatorAreNotRunAgain)$")
+set(NSR_SLOW_TESTS_plot_command_test
+    "^PlotCommandTest\\.(FiguresAreDeterministic|RunDirsMayBeSeedFoldersOrParents)$")
+set(NSR_SLOW_TESTS_sweep_test
+    "^SweepTest\\.(KilledSweepSkipsFinishedRunsAndResumesTheOtherFromItsCheckpoint|InterruptIsPassedOnToTheRunsWhichCheckpointAndStop)$")
+set(NSR_SLOW_TESTS_scripted_policies_test
+    "^ScriptedPoliciesTest\\.(PickAndPlaceScriptSolvesFetchPickAndPlace|PushPolicySolvesFetchPush|SlidePolicyBeatsRandomOnFetchSlide)$")
+set(NSR_SLOW_TESTS_reproduce_command_test "^ReproduceCommand\\.Figure3SmokeTableMatchesTheRuns$")
+set(NSR_SLOW_TESTS_full_disk_test "^FullDiskTest\\.TrainingVideo")
+set(NSR_RENDER_TESTS_full_disk_test "^FullDiskTest\\.(TrainingVideo|Png|Mp4)")
+set(NSR_RENDER_TESTS_train_command_test "^TrainCommandTest\\.EvaluationVideos")
 
 # ---------------------------------------------------------------------------------------------
-# Suites (each folder only once it has a CMakeLists.txt)
+# nsr_add_test(name source...)
+# ---------------------------------------------------------------------------------------------
+# Builds the GoogleTest executable `name` from the sources, linked to GTest::gtest_main, and
+# registers its tests with CTest (run from the repository root, so tests can find tests/data/).
+# Link the code under test afterwards: target_link_libraries(name PRIVATE nsr_sim).
+# Its tests get the labels and timeouts above.
+function(nsr_add_test name)
+  if(NOT ARGN)
+    message(FATAL_ERROR "nsr_add_test(${name}): no source files given")
+  endif()
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  math(EXPR discovery_timeout "60 * ${NSR_TEST_TIMEOUT_SCALE}")
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+    DISCOVERY_TIMEOUT ${discovery_timeout}
+  )
+  # gtest_discover_tests' PROPERTIES cannot carry a list (LABELS "a;b" keeps only "a"), so a
+  # second CTest include file, read after the discovered tests, labels every test listed in
+  # ${name}_TESTS and gives it its timeout.
+  string(CONCAT code "foreach(nsr_test IN LISTS ${name}_TESTS)\n"
+              "  set(nsr_labels \"${NSR_TEST_LABELS_${name}}\")\n")
+  foreach(label IN ITEMS slow learning render)
+    string(TOUPPER "${label}" label_upper)
+    if(DEFINED NSR_${label_upper}_TESTS_${name})
+      string(APPEND code
+             "  if(nsr_test MATCHES [==[${NSR_${label_upper}_TESTS_${name}}]==])\n"
+             "    list(APPEND nsr_labels ${label})\n"
+             "  endif()\n")
+    endif()
+  endforeach()
+  string(APPEND code
+         "  list(FIND nsr_labels slow nsr_slow)\n"  # (CTest files run without IN_LIST)
+         "  if(nsr_slow GREATER -1)\n"
+         "    set(nsr_timeout ${NSR_SLOW_TEST_TIMEOUT})\n"
+         "  else()\n"
+         "    list(APPEND nsr_labels fast)\n"
+         "    set(nsr_timeout ${NSR_FAST_TEST_TIMEOUT})\n"
+         "  endif()\n"
+         "  set_tests_properties(\"\${nsr_test}\" PROPERTIES LABELS \"\${nsr_labels}\"\n"
+         "                       TIMEOUT \${nsr_timeout})\n"
+         "endforeach()\n")
+  set(labels_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  file(WRITE "${labels_file}" "${code}")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_file}")
+  if("threads" IN_LIST NSR_TEST_LABELS_${name})
+    set_property(GLOBAL APPEND PROPERTY NSR_THREADS_TEST_TARGETS ${name})
+  endif()
+endfunction()
+
+# nsr_label_test(test label...): the labels and the timeout of a test registered with add_test
+# (fast or slow among the labels).
+function(nsr_label_test test)
+  if("slow" IN_LIST ARGN)
+    set(timeout ${NSR_SLOW_TEST_TIMEOUT})
+  elseif("fast" IN_LIST ARGN)
+    set(timeout ${NSR_FAST_TEST_TIMEOUT})
+  else()
+    message(FATAL_ERROR "nsr_label_test(${test}): label it fast or slow")
+  endif()
+  set_tests_properties(${test} PROPERTIES LABELS "${ARGN}" TIMEOUT ${timeout})
+endfunction()
+
+# ---------------------------------------------------------------------------------------------
+# Suites
 # ---------------------------------------------------------------------------------------------
 foreach(suite IN ITEMS sim rl experiments render fuzz install)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt")
-    add_subdirectory(${suite})
-  endif()
+  add_subdirectory(${suite})
 endforeach()
 
 # The target nsr_threads_tests builds only the executables of the tests labelled threads (the
@@ -103,7 +161,26 @@ if(NSR_BUILD_PYTHON)
     # pytest exits with 5 when it collects nothing: test_gymnasium.py without gymnasium.
     set_tests_properties(python/${test_name} PROPERTIES
       ENVIRONMENT "PYTHONPATH=${NSR_PYTHON_PATH};NSR_BINARY=$<TARGET_FILE:nsr>"
-      SKIP_RETURN_CODE 5
-      LABELS python)
+      SKIP_RETURN_CODE 5)
+    if(test_name STREQUAL "test_policy")  # trains a policy: about 20 s
+      nsr_label_test(python/${test_name} python slow)
+    else()
+      nsr_label_test(python/${test_name} python fast)
+    endif()
   endforeach()
 endif()
+
+# ---------------------------------------------------------------------------------------------
+# The tree's own checks: the C++ follows .clang-format (scripts/check_format.sh), and every
+# registered test has a fast or slow label and a timeout (tests/check_test_registration.py).
+# ---------------------------------------------------------------------------------------------
+add_test(NAME clang_format COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/check_format.sh"
+         WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+nsr_label_test(clang_format fast)
+if(NOT Python3_EXECUTABLE)  # a build without the Python package (python/ finds it otherwise)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+endif()
+add_test(NAME test_registration
+         COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/check_test_registration.py"
+                 "${PROJECT_BINARY_DIR}" "${CMAKE_CTEST_COMMAND}")
+nsr_label_test(test_registration fast)

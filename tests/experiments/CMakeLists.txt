@@ -10,33 +10,15 @@ foreach(source IN LISTS NSR_EXPERIMENTS_TESTS)
     NSR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     NSR_PROJECT_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
-# sweep_test runs the real program as child processes: it needs nsr built and its path.
-if(TARGET sweep_test)
-  add_dependencies(sweep_test nsr)
-  target_compile_definitions(sweep_test PRIVATE NSR_PROGRAM="$<TARGET_FILE:nsr>")
-endif()
-# reproduce_command_test too: the figure's sweeps start the real program.
-if(TARGET reproduce_command_test)
-  add_dependencies(reproduce_command_test nsr)
-  target_compile_definitions(reproduce_command_test PRIVATE NSR_PROGRAM="$<TARGET_FILE:nsr>")
-endif()
-# campaign_command_test too: a campaign's sweeps start the real program (and kill it).
-if(TARGET campaign_command_test)
-  add_dependencies(campaign_command_test nsr)
-  target_compile_definitions(campaign_command_test PRIVATE NSR_PROGRAM="$<TARGET_FILE:nsr>")
-endif()
-# cpu_check_test: the check itself (an object of its own, linked into the test as into nsr),
-# and the real program refusing a CPU without an extension of its build.
-if(TARGET cpu_check_test)
-  target_link_libraries(cpu_check_test PRIVATE nsr_cpu_check)
-  add_dependencies(cpu_check_test nsr)
-  target_compile_definitions(cpu_check_test PRIVATE NSR_PROGRAM="$<TARGET_FILE:nsr>")
-endif()
-# kill_resume_test and full_disk_test too: they kill the real program at random moments, or run
-# it under a file-size limit or in read-only folders.
-foreach(name IN ITEMS kill_resume_test full_disk_test)
-  if(TARGET ${name})
-    add_dependencies(${name} nsr)
-    target_compile_definitions(${name} PRIVATE NSR_PROGRAM="$<TARGET_FILE:nsr>")
-  endif()
+# The suites that run the real program as child processes need nsr built and its path:
+# sweep_test (a sweep's runs), reproduce_command_test and campaign_command_test (their sweeps
+# start and kill the program), cpu_check_test (the program refusing a CPU without an extension
+# of its build), kill_resume_test and full_disk_test (the program killed at random moments, or
+# run under a file-size limit or in read-only folders).
+foreach(name IN ITEMS sweep_test reproduce_command_test campaign_command_test cpu_check_test
+                      kill_resume_test full_disk_test)
+  add_dependencies(${name} nsr)
+  target_compile_definitions(${name} PRIVATE NSR_PROGRAM="$<TARGET_FILE:nsr>")
 endforeach()
+# cpu_check_test also links the check itself (an object of its own, linked into it as into nsr).
+target_link_libraries(cpu_check_test PRIVATE nsr_cpu_check)

@@ -14,4 +14,5 @@ foreach(harness_source IN LISTS NSR_FUZZ_HARNESS_SOURCES)
   add_test(NAME fuzz_replay/${topic}
            COMMAND ${topic}_fuzz_replay "${PROJECT_SOURCE_DIR}/fuzz/regressions/${topic}"
            WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+  nsr_label_test(fuzz_replay/${topic} fast)
 endforeach()

@@ -9,4 +9,4 @@ endif()
 add_test(NAME install_test
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh" "${PROJECT_BINARY_DIR}"
                  "${PROJECT_SOURCE_DIR}" ${NSR_INSTALL_TEST_PYTHON})
-set_tests_properties(install_test PROPERTIES TIMEOUT 600)
+nsr_label_test(install_test slow)

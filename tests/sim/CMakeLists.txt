@@ -17,10 +17,8 @@ nsr_add_sim_test(collision_dispatcher_test collision_dispatcher_test.cpp)
 nsr_add_sim_test(primal_newton_solver_test primal_newton_solver_test.cpp)
 nsr_add_sim_test(multibody_world_test multibody_world_test.cpp)
 
-# The Fetch robot suite (written alongside sim/fetch_robot*), once it exists.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fetch_robot_test.cpp)
-  nsr_add_sim_test(fetch_robot_test fetch_robot_test.cpp)
-endif()
+# The Fetch robot (sim/fetch_robot*).
+nsr_add_sim_test(fetch_robot_test fetch_robot_test.cpp)
 nsr_add_sim_test(scripted_policies_test scripted_policies_test.cpp)
 nsr_add_sim_test(vector_env_test vector_env_test.cpp)
 # The Fetch tasks as goal environments, and replays of MuJoCo's reference traces.
