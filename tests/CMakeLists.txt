@@ -77,6 +77,9 @@ function(nsr_add_test name)
   endif()
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  # How much slower than the Release build a test may expect its code to run (waits for child
+  # processes scale with it).
+  target_compile_definitions(${name} PRIVATE NSR_TEST_TIME_SCALE=${NSR_TEST_TIMEOUT_SCALE})
   math(EXPR discovery_timeout "60 * ${NSR_TEST_TIMEOUT_SCALE}")
   gtest_discover_tests(${name}
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"

@@ -35,10 +35,14 @@ inline std::set<std::string> files_below(const std::filesystem::path& root) {
 }
 
 // Polls `condition` every 10 ms until it holds or `timeout_s` passes; returns whether it held.
+// Under a sanitizer (NSR_TEST_TIME_SCALE 10, tests/CMakeLists.txt) the program runs several times
+// slower, and so the wait is that many times longer.
 inline bool wait_for(const std::function<bool()>& condition, double timeout_s) {
   using Clock = std::chrono::steady_clock;
-  const Clock::time_point deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                        std::chrono::duration<double>(timeout_s));
+  const double scaled_timeout_s = timeout_s * NSR_TEST_TIME_SCALE;
+  const Clock::time_point deadline =
+      Clock::now() +
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(scaled_timeout_s));
   while (Clock::now() < deadline) {
     if (condition()) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
