@@ -2,8 +2,9 @@
 // sample weighting, at batch 256 and 2048, on one and two threads, for the weightings `none`,
 // `nsr` and `counts` (three passes per update); the achieved GFLOP/s of the matrix products;
 // and a whole training step of one FetchPush worker (HER sample from the replay buffer,
-// normalisation, RND novelty and weights, update, RND step). The PyTorch reference measured on
-// this machine kind (reference-numbers.md section 10.3, OpenBLAS, torch 1 thread):
+// normalisation, RND novelty and weights, update, RND step). The PyTorch reference (the NSR
+// reference code's learner, torch 1.13.1 from Debian with OpenBLAS 0.3.21, torch 1 thread) measured
+// on this machine kind (2-vCPU Intel Xeon, AVX-512, Debian 12; medians of 5 runs):
 //   batch 256: 90.1 updates/s (DDPG-HER), 86.4 (NSR); batch 2048: 12.9 / 13.2; best two-core
 //   figures 101.8 (256, NSR) and 18.9 (2048, DDPG-HER); whole NSR training step 62.1/s (256),
 //   8.2/s (2048).

@@ -2,7 +2,8 @@
 // at 640x480 through OSMesa (llvmpipe on the CPU) with this renderer's shadows, read-back and
 // anti-aliasing (render/antialiasing, on the CPU) into an RGB8 image; and the seconds to encode
 // one 50-step episode (51 frames) to H.264 MP4. MuJoCo's own renderer draws this scene through
-// OSMesa at 59.5 fps with 4x MSAA and 125.7 fps without (reference-numbers.md section 10.2):
+// OSMesa at 59.5 fps with 4x MSAA and 125.7 fps without (MuJoCo 2.2.2, llvmpipe, render and
+// read-back, measured on a 2-vCPU Intel Xeon, AVX-512, Debian 12):
 // x_mujoco_aa compares with the first, x_mujoco_no_aa with the second.
 //
 //   ./build/bench/render_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true

@@ -1,13 +1,14 @@
 // Speed of the four Fetch tasks through the goal-environment interface (sim/fetch_env): env
 // steps per second under uniform random actions with a reset every 50 steps (reset time
-// included), one env on one thread, as MuJoCo's are measured by `fetch_mj bench` (MuJoCo 2.2.2
-// in C++, one core). With sim/vector_env, also FetchPush with 2 envs on 1 and 2 threads.
+// included), one env on one thread, as MuJoCo's are measured by the `fetch_mj bench` harness
+// (MuJoCo 2.2.2 in C++, one core; bench/compare_with_mujoco.sh). With sim/vector_env, also
+// FetchPush with 2 envs on 1 and 2 threads.
 //
 //   ./build/bench/task_step_bench            (or --benchmark_filter=TaskStep)
 //
 // The ratio to MuJoCo (x_mujoco) is reported only against MuJoCo's speed measured on the same
 // machine, given as NSR_MUJOCO_STEPS_PER_S="FetchReach=2100,FetchPush=1650,..." (env steps/s);
-// bench/compare_with_mujoco.sh measures it with fetch_mj and runs this benchmark beside it.
+// bench/compare_with_mujoco.sh measures it with that harness and runs this benchmark beside it.
 
 #include <benchmark/benchmark.h>
 
@@ -71,7 +72,7 @@ Eigen::Vector4d random_action(std::mt19937_64& rng) {
 }
 
 // One env step of `id`; every 50th iteration also resets. Rates are per wall-clock second, as
-// fetch_mj measures MuJoCo's (so measure on a quiet machine).
+// the harness measures MuJoCo's (so measure on a quiet machine).
 // `exact`: MuJoCo's exact arm model (the default), else the approximation.
 void BM_TaskStep(benchmark::State& state, const std::string& id, bool exact) {
   nsr::sim::FetchTaskConfig config = nsr::sim::FetchTaskConfig::from_id(id);

@@ -24,8 +24,9 @@ class ConfigError : public std::runtime_error {
   explicit ConfigError(const std::string& what) : std::runtime_error(sim::printable_text(what)) {}
 };
 
-// Every setting of a run. Defaults are the NSR reference protocol (spec sections 1-5) on
-// FetchPush with one worker.
+// Every setting of a run. Defaults are the NSR reference protocol (the loop, hyperparameters,
+// exploration, reset rejection and evaluation of ppksigs/NSR_DDPG_HER_for_manipulation's main.py
+// and agent.py; docs/learner.md) on FetchPush with one worker.
 struct ExperimentConfig {
   // ------------------------------------------------------------------ what and where
   std::string name = "experiment";  // `name`: runs go to <runs_dir>/<name>/seed<seed>/

@@ -1,7 +1,7 @@
 #pragma once
 // The published learning curves that the campaign's results are held against, as numbers read
-// off the published figures (copied into the project from the specification's learning-curve
-// section; nothing here is read from outside the project at run time).
+// off the published figures named below (written into the project as numbers; nothing here is
+// read from outside the project at run time).
 //
 //   NSR repository (ppksigs/NSR_DDPG_HER_for_manipulation, results/compare_nsr_ddpg.png): the
 //     paper's protocol, 8 workers x 1 rollout per cycle, 40 updates per cycle, reset rejection

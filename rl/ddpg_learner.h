@@ -27,7 +27,7 @@
 
 namespace nsr::rl {
 
-// The learner's hyperparameters (spec section 2).
+// The learner's hyperparameters (the NSR reference code's: main.py's arguments, agent.py).
 struct DdpgSettings {
   int hidden_size = 256;               // width of the hidden layers
   int hidden_layers = 3;               // hidden layers of actor and critic

@@ -1,9 +1,10 @@
 #pragma once
-// Hindsight Experience Replay with the "future" strategy (spec section 8): minibatches of
+// Hindsight Experience Replay with the "future" strategy (the NSR reference's memory.py, the
+// algorithm of TianhongDai's her.py and openai/baselines' her_sampler.py): minibatches of
 // transitions drawn uniformly from an EpisodeBuffer, a fraction future_p = 1 - 1/(1 + k) of them
 // relabelled with an achieved goal from later in the same episode, and every reward recomputed
 // by the environment's compute_reward. Also the samples the normalisers are updated from
-// (spec section 6). Sampling allocates nothing.
+// (as the reference's memory.py draws them for its normalisers). Sampling allocates nothing.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -55,21 +56,21 @@ class HerSampler {
   // max_batch_size < 1 or replay_k < 0.
   HerSampler(const GoalEnv& reward_env, int max_batch_size, int replay_k = 4);
 
-  // Fills `out` (its batch_size() samples) from `buffer` (spec section 8): per sample an
-  // episode uniform over the stored ones and t uniform in [0, T); per sample a relabel draw
-  // U < future_p; per sample a future step t + 1 + floor(U (T - t)); relabelled goals
+  // Fills `out` (its batch_size() samples) from `buffer` (as the reference's memory.py): per
+  // sample an episode uniform over the stored ones and t uniform in [0, T); per sample a relabel
+  // draw U < future_p; per sample a future step t + 1 + floor(U (T - t)); relabelled goals
   // g = ag_{future_t}; all rewards compute_reward(ag_{t+1}, g); then s, s' and g clipped to
   // ±200. The draws are made in that order, each for the whole batch, as the reference's
   // vectorised numpy calls. Throws std::invalid_argument for an empty buffer, sizes that differ
   // between buffer, env and `out`, or a batch above max_batch_size(). Allocates nothing.
   void sample(const EpisodeBuffer& buffer, Random& rng, Transitions& out);
 
-  // The normalisers' samples (spec section 6, steps 1-3): observations.cols() samples drawn as
-  // in sample() but with the episode uniform over the `recent_episodes` most recently stored
-  // ones (the episodes just collected), giving s_t and the possibly relabelled goal, both
-  // clipped to ±200. `observations` is observation_size x n and `goals` goal_size x n. Throws
-  // std::invalid_argument on wrong shapes or recent_episodes outside [1, episodes held].
-  // Allocates nothing.
+  // The normalisers' samples (the reference's memory.py and agent.py: draw, relabel, take s_t):
+  // observations.cols() samples drawn as in sample() but with the episode uniform over the
+  // `recent_episodes` most recently stored ones (the episodes just collected), giving s_t and the
+  // possibly relabelled goal, both clipped to ±200. `observations` is observation_size x n and
+  // `goals` goal_size x n. Throws std::invalid_argument on wrong shapes or recent_episodes outside
+  // [1, episodes held]. Allocates nothing.
   void sample_for_normalizer(const EpisodeBuffer& buffer, int recent_episodes, Random& rng,
                              MatrixRef observations, MatrixRef goals);
 

@@ -1,8 +1,8 @@
 #pragma once
-// The running input normaliser of DDPG+HER (spec section 6): per-feature mean and standard
-// deviation from all samples seen so far, and the clipped z-score of network inputs. Samples are
-// first added to local sums; once per cycle the (worker-averaged) local sums are added to the
-// totals and the statistics recomputed. One normaliser per input (observation, goal).
+// The running input normaliser of DDPG+HER (the NSR reference's normalizer.py): per-feature mean
+// and standard deviation from all samples seen so far, and the clipped z-score of network inputs.
+// Samples are first added to local sums; once per cycle the (worker-averaged) local sums are added
+// to the totals and the statistics recomputed. One normaliser per input (observation, goal).
 
 #include <Eigen/Core>
 #include <istream>

@@ -1,7 +1,9 @@
 #pragma once
-// The per-update loss weights of NSR (Novelty-guided Sample Reuse) and of its ablations
-// (spec §9.2–9.4): turns a batch's RND novelty vector n (n_i = the sum of squared RND
-// differences of sample i) into the constant weights that the learner puts into one update.
+// The per-update loss weights of NSR (Novelty-guided Sample Reuse; the paper "Novelty-based
+// Sample Reuse for Continuous Robotics Control", arXiv:2410.13490) and of its ablations (the
+// --rnd_weights_used modes of the NSR reference's agent.py): turns a batch's RND novelty vector n
+// (n_i = the sum of squared RND differences of sample i) into the constant weights that the
+// learner puts into one update.
 //
 // How the learner uses them, for pass k = 0 .. passes() - 1 of an update:
 //   critic loss  L_Q = mean_i (c_i · δ_i)²                  c = critic_weights(k), δ = y − Q
@@ -49,12 +51,12 @@ enum class WeightingMode {
   // Normal(mean(w_nsr), std(w_nsr)) (unbiased std), not clamped.
   kRandom,
   // "random_scalar": what the reference's `ablation_mean_distrib` effectively computes (the
-  // B x B broadcast quirk of spec §9.3): B draws u_j as in "random", folded into one critic
+  // B x B broadcast quirk of its agent.py): B draws u_j as in "random", folded into one critic
   // scalar sqrt(mean(u²)) and one actor scalar mean(u).
   kRandomScalar,
-  // "counts": extra updates for novel samples (`train_counts`, spec §9.4): integer counts
-  // c_i = clamp(trunc(z_i / s) + bias, min, max), then 3 passes, pass k weighting every term by
-  // the mask M_i = [c_i − k > 0].
+  // "counts": extra updates for novel samples (`train_counts` of the reference's agent.py): integer
+  // counts c_i = clamp(trunc(z_i / s) + bias, min, max), then 3 passes, pass k weighting every term
+  // by the mask M_i = [c_i − k > 0].
   kCounts,
 };
 
@@ -76,7 +78,7 @@ std::string_view weighting_mode_name(WeightingMode mode);
 // Parameters
 // ---------------------------------------------------------------------------------------------
 
-// The constants of the weight formulas; the defaults are the reference's (spec §2).
+// The constants of the weight formulas; the defaults are the reference's (its main.py arguments).
 struct WeightingParameters {
   float bias = 1.0f;          // added to the (scaled) z-score (--rnd_bias)
   float min = 1.0f;           // lower clamp of weights and counts (--rnd_norm_min)
@@ -135,10 +137,10 @@ class SampleWeighting {
   // critic_weights(pass) in every mode except kRandomScalar. Throws std::out_of_range unless
   // 0 <= pass < passes().
   ConstVectorRef actor_weights(int pass = 0) const;
-  // p: the per-sample weights of the action L2 term mean(p_i · π_ij²) of pass `pass`: all ones
-  // (the term is unweighted), except in kCounts, where the reference masks it too (spec §9.4:
-  // −mean(M·Q) + mean(M·π²), both means over the whole batch). Throws std::out_of_range unless
-  // 0 <= pass < passes().
+  // p: the per-sample weights of the action L2 term mean(p_i · π_ij²) of pass `pass`: all ones (the
+  // term is unweighted), except in kCounts, where the reference masks it too (agent.py's
+  // train_counts: −mean(M·Q) + mean(M·π²), both means over the whole batch). Throws
+  // std::out_of_range unless 0 <= pass < passes().
   ConstVectorRef action_penalty_weights(int pass = 0) const;
 
   // The weight vector w as the reference forms it, one value per sample: ones ("none"), the

@@ -1,10 +1,11 @@
 #pragma once
-// The training loop of DDPG+HER / NSR (spec sections 1, 5, 6 and 10): epochs x cycles; per cycle
-// every worker collects its episodes with exploration and stores them, the normalisers take HER
-// samples of the new episodes (averaged over workers), the updates run (each on all workers'
-// batches at once), and the targets are soft-updated; evaluation runs the deterministic actor.
-// One Trainer is one process of a run: its workers are in-process, and a Reducer joins it with
-// the other processes (MPI) so that all of them apply the same summed gradients.
+// The training loop of DDPG+HER / NSR (as the NSR reference's main.py runs it, MPI workers
+// included): epochs x cycles; per cycle every worker collects its episodes with exploration and
+// stores them, the normalisers take HER samples of the new episodes (averaged over workers), the
+// updates run (each on all workers' batches at once), and the targets are soft-updated; evaluation
+// runs the deterministic actor. One Trainer is one process of a run: its workers are in-process,
+// and a Reducer joins it with the other processes (MPI) so that all of them apply the same summed
+// gradients.
 
 #include <cstdint>
 #include <functional>
@@ -111,7 +112,7 @@ class Trainer {
   int run_episodes(bool explore, int episodes_per_worker, std::uint64_t stream);
   // Normalises each worker's current observation and goal into column k of `act_states_`.
   void normalize_current_observations();
-  // The normalisers' update from the episodes just collected (spec 6).
+  // The normalisers' update from the episodes just collected (as the reference's agent.py).
   void update_normalizers();
 
   // ------------------------------------------------------------------ the non-finite guard

@@ -33,7 +33,7 @@ class TrainingWorker {
   void begin_episode(const TrainerSettings& settings, std::optional<std::uint64_t> seed);
   // Steps the env with `action`, records the step at index t of `episode()`. Returns the step.
   const StepResult& step_episode(int t, const Eigen::Ref<const Eigen::VectorXd>& action);
-  // The exploration noise of spec 3 applied in place to a deterministic action.
+  // The exploration noise of the reference's agent.py applied in place to a deterministic action.
   void explore(Eigen::Ref<Eigen::VectorXd> action, const TrainerSettings& settings);
   // Stores the recorded episode in the replay buffer.
   void store_episode();

@@ -9,7 +9,7 @@ namespace nsr::sim {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// The scene of the tasks (fetch-tasks.md section 5)
+// The scene of the tasks (Gymnasium-Robotics' Fetch scenes: shared.xml, robot.xml, the task XMLs)
 // ---------------------------------------------------------------------------------------------
 
 constexpr double kTimestep_s = 0.002;
@@ -191,7 +191,7 @@ void FetchEnv::start_gripper_at(const Eigen::Vector2d& p_WGrip_xy) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Reset and goal sampling (fetch-tasks.md section 4)
+// Reset and goal sampling (Gymnasium-Robotics' fetch_env.py: _reset_sim, _sample_goal)
 // ---------------------------------------------------------------------------------------------
 
 const rl::GoalObservation& FetchEnv::reset(std::optional<std::uint64_t> seed) {

@@ -29,9 +29,10 @@ namespace {
 constexpr double kArmArmature = 1.0;
 constexpr double kForearmRollArmature = 2.7538;
 // MuJoCo 2.2.2's body_invweight0 (translation) of robot0:gripper_link in the benchmark's scene,
-// measured with ../shared/tools/mujoco_fetch (m->body_invweight0): at the body's centre of mass,
-// with the base's slide joints, which this model does not have (here 0.0426 at the centre of
-// mass without them). The weld's regulariser of all six rows (exact joints only).
+// read from MuJoCo (m->body_invweight0 of the Gymnasium-Robotics scene, through a small
+// MuJoCo harness outside this repository): at the body's centre of mass, with the base's slide
+// joints, which this model does not have (here 0.0426 at the centre of mass without them). The
+// weld's regulariser of all six rows (exact joints only).
 constexpr double kBenchmarkGripperInverseWeight = 0.04588;
 // forearm_roll has a spring of 10 N m/rad towards 0.
 constexpr double kForearmRollStiffness = 10.0;
@@ -51,10 +52,11 @@ constexpr double kTorsoArmature = 1.0;
 // with the base free (as far as its floor contacts let it): the weld then pulls the arm as
 // MuJoCo's.
 constexpr double kBenchmarkBaseSlideDamping = 1e11;
-// MuJoCo 2.2.2's dof_invweight0 of the benchmark's limited joints (measured with
-// ../shared/tools/mujoco_fetch, m->dof_invweight0): the soft limits' regulariser (exact joints
-// only). They differ from this model's own where MuJoCo's finger armature of 100 holds the
-// fingers (shoulder_pan 0.0737 against 0.150 here, shoulder_lift 0.340 against 0.278).
+// MuJoCo 2.2.2's dof_invweight0 of the benchmark's limited joints (m->dof_invweight0 of the
+// Gymnasium-Robotics scene, measured through a small MuJoCo harness outside this repository):
+// the soft limits' regulariser (exact joints only). They differ from this model's own where
+// MuJoCo's finger armature of 100 holds the fingers (shoulder_pan 0.0737 against 0.150 here,
+// shoulder_lift 0.340 against 0.278).
 const std::map<std::string, double> kBenchmarkDofInverseWeights = {
     {"shoulder_pan_joint", 0.073664},
     {"shoulder_lift_joint", 0.340356},
@@ -69,10 +71,10 @@ constexpr std::array<const char*, 3> kBaseSlideJointNames = {"base_slide_x", "ba
 // (0.14) would make their contacts 2.5 times as soft as MuJoCo's.
 constexpr double kBenchmarkRightFingerInverseWeight = 0.0567499102;
 constexpr double kBenchmarkLeftFingerInverseWeight = 0.056724568;
-// The MJCF's joint origins, where it rounds the Fetch's to 0.1 mm (fetch-tasks.md section 9;
-// the fingers' are left: their pads are placed as the MJCF's either way). The grip point moves
-// by them 0.1 mm in x: with the URDF's, every episode's start and path ran 0.10-0.12 mm ahead of
-// MuJoCo's.
+// The MJCF's joint origins, where Gymnasium-Robotics' robot.xml rounds the fetch_ros URDF's to
+// 0.1 mm (4 decimals; the fingers' are left: their pads are placed as the MJCF's either way).
+// The grip point moves by them 0.1 mm in x: with the URDF's, every episode's start and path ran
+// 0.10-0.12 mm ahead of MuJoCo's.
 const std::map<std::string, Eigen::Vector3d> kBenchmarkJointOrigins = {
     {"torso_lift_joint", {-0.0869, 0.0, 0.3774}},  {"torso_fixed_joint", {-0.0869, 0.0, 0.3774}},
     {"head_pan_joint", {0.0531, 0.0, 0.603}},      {"head_tilt_joint", {0.1425, 0.0, 0.058}},
@@ -105,8 +107,9 @@ UrdfLoadOptions fetch_load_options(const FetchRobotOptions& options) {
     load.locked_joints["torso_lift_joint"] = options.torso_position_m;
   }
   if (options.block_gripper && !options.exact_mujoco_joints) {
-    // The approximation welds blocked fingers shut (the spec's alternative to resetting them
-    // after each step): no finger dofs, servos or limit rows to solve.
+    // The approximation welds blocked fingers shut (an alternative to resetting them after each
+    // step, as Gymnasium-Robotics' _step_callback does): no finger dofs, servos or limit rows to
+    // solve.
     load.locked_joints["r_gripper_finger_joint"] = 0.0;
     load.locked_joints["l_gripper_finger_joint"] = 0.0;
   } else if (options.block_gripper) {

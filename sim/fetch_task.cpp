@@ -11,7 +11,8 @@ FetchTaskConfig FetchTaskConfig::from_id(const std::string& id) {
       id.compare(id.size() - dense_suffix.size(), dense_suffix.size(), dense_suffix) == 0;
   const std::string base = dense ? id.substr(0, id.size() - dense_suffix.size()) : id;
 
-  // Per-task parameters (fetch-tasks.md section 1); base = (0.2869 + slide0, 0.2641 + slide1, 0).
+  // Per-task parameters (Gymnasium-Robotics' reach.py, push.py, pick_and_place.py, slide.py);
+  // base = (0.2869 + slide0, 0.2641 + slide1, 0).
   FetchTaskConfig config;
   config.id = id;
   config.dense_reward = dense;

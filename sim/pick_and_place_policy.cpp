@@ -5,7 +5,8 @@
 namespace nsr::sim {
 namespace {
 
-// The object relative to the grip, observation 6:9 (fetch-tasks.md section 3).
+// The object relative to the grip, observation 6:9 (Gymnasium-Robotics' FetchEnv observation
+// layout).
 Eigen::Vector3d object_relative_position(const rl::GoalObservation& o) {
   return o.observation.segment<3>(6);
 }

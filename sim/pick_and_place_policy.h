@@ -9,8 +9,8 @@
 namespace nsr::sim {
 
 // ---------------------------------------------------------------------------------------------
-// FetchPickAndPlace: the OpenAI demonstration script (reference-numbers.md section 6), phases
-// in order and never going back:
+// FetchPickAndPlace: the OpenAI demonstration script (openai/baselines,
+// her/experiment/data_generation/fetch_data_generation.py), phases in order and never going back:
 //   1. approach: a[0:3] = 6 (object_rel_pos + (0, 0, 0.03)), a[3] = +0.05, until that vector
 //      is shorter than 0.005;
 //   2. descend and grasp: a[0:3] = 6 object_rel_pos, a[3] = -0.005, until |object_rel_pos| <

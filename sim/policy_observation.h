@@ -1,6 +1,6 @@
 #pragma once
-// What the scripted policies share: slices of the goal observation (fetch-tasks.md section 3;
-// the layout is listed in sim/scripted_policy.h), the size check and the action clipping.
+// What the scripted policies share: slices of the goal observation (Gymnasium-Robotics' FetchEnv
+// layout; the layout is listed in sim/scripted_policy.h), the size check and the action clipping.
 
 #include <Eigen/Core>
 #include <stdexcept>
@@ -10,7 +10,7 @@
 
 namespace nsr::sim {
 
-// Observation slices (fetch-tasks.md section 3).
+// Observation slices (Gymnasium-Robotics' FetchEnv layout).
 // The grip position, observation 0:3 (all tasks).
 inline Eigen::Vector3d grip_position(const rl::GoalObservation& o) {
   return o.observation.segment<3>(0);

@@ -18,7 +18,8 @@ Eigen::Vector3d object_velocity_per_step(const rl::GoalObservation& o) {
 }
 
 // Env step length (s) and the grip displacement per step of a unit action once the weld is
-// moving (reference-numbers: about 0.030-0.033 m per step for a full action).
+// moving (measured with MuJoCo 2.2.2 on the Gymnasium-Robotics Fetch scenes: about 0.030-0.033 m
+// per step for a full action).
 constexpr double kEnvStep_s = 0.04;
 constexpr double kTravelPerUnitAction_m = 0.03;
 

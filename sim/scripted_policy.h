@@ -1,10 +1,10 @@
 #pragma once
 // Scripted controllers for the Fetch tasks: each maps the current goal observation (the layout
-// of fetch-tasks.md section 3) to a 4-D action in [-1, 1]. They serve as baselines, as
-// demonstrations and as end-to-end checks that the tasks are solvable in this simulator.
-// The policies: ReachPolicy (sim/reach_policy.h), PickAndPlacePolicy
-// (sim/pick_and_place_policy.h) and PushPolicy (sim/push_policy.h, Push and Slide); the
-// observation slices they read are in sim/policy_observation.h.
+// of Gymnasium-Robotics' FetchEnv observation) to a 4-D action in [-1, 1]. They serve as baselines,
+// as demonstrations and as end-to-end checks that the tasks are solvable in this simulator. The
+// policies: ReachPolicy (sim/reach_policy.h), PickAndPlacePolicy (sim/pick_and_place_policy.h) and
+// PushPolicy (sim/push_policy.h, Push and Slide); the observation slices they read are in
+// sim/policy_observation.h.
 //
 // Observation layout read here:
 //   object tasks (25-D): grip_pos 0:3, object_pos 3:6, object_rel_pos 6:9, gripper_state 9:11,

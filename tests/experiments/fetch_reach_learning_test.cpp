@@ -18,7 +18,7 @@ namespace {
 
 // Epochs each run may take before the test fails.
 constexpr int kMaxEpochs = 10;
-// The success the issue asks for.
+// The success the project asks of a FetchReach run.
 constexpr double kTargetSuccess = 0.9;
 
 // Trains FetchReach with `mode` until an evaluation reaches the target; returns the best rate.

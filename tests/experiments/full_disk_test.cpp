@@ -1,8 +1,8 @@
-// A full disk (issue 14, item 6): when a checkpoint, a progress.csv row, a TensorBoard record, a
-// PNG or an MP4 cannot be written, the command stops with a one-line error naming the file and
-// exit status 1, every file that was there before is intact, and the previous checkpoint still
-// loads: `nsr train --resume` continues once the fault is gone, to the same files as an
-// uninterrupted run (but for the wall-clock fields, tests/experiments/fault_injection.h).
+// A full disk: when a checkpoint, a progress.csv row, a TensorBoard record, a PNG or an MP4 cannot
+// be written, the command stops with a one-line error naming the file and exit status 1, every file
+// that was there before is intact, and the previous checkpoint still loads: `nsr train --resume`
+// continues once the fault is gone, to the same files as an uninterrupted run (but for the
+// wall-clock fields, tests/experiments/fault_injection.h).
 //
 // The faults: a file-size limit (RLIMIT_FSIZE, as `ulimit -f`, with SIGXFSZ ignored, so that a
 // write past it fails with EFBIG as a full disk fails with ENOSPC) set in the child `nsr`

@@ -1,9 +1,9 @@
-// kill -9 at random moments (issue 14, item 5): `nsr train` and `nsr sweep` are started as child
-// processes, killed with SIGKILL at random times a few times, started again each time (`nsr train
-// --resume RUN`; the sweep resumes its unfinished runs by itself), and their final checkpoints
-// and progress.csv must equal an uninterrupted run's byte for byte, except for the declared
-// wall-clock fields (tests/experiments/fault_injection.h): no row lost or duplicated, no torn
-// file. scripts/kill_soak.sh does the same with more kills.
+// kill -9 at random moments: `nsr train` and `nsr sweep` are started as child processes, killed
+// with SIGKILL at random times a few times, started again each time (`nsr train --resume RUN`; the
+// sweep resumes its unfinished runs by itself), and their final checkpoints and progress.csv must
+// equal an uninterrupted run's byte for byte, except for the declared wall-clock fields
+// (tests/experiments/fault_injection.h): no row lost or duplicated, no torn file.
+// scripts/kill_soak.sh does the same with more kills.
 //
 // The random moments come from the seed NSR_KILL_SEED (default 14); each test prints its kill
 // times, so a failure can be replayed.

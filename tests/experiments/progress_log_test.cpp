@@ -22,7 +22,7 @@ namespace {
 // Helpers
 // ---------------------------------------------------------------------------------------------
 
-// The header line that the spec fixes.
+// The header line, the columns that experiments/README.md lists for progress.csv.
 constexpr char kHeader[] =
     "epoch,cycle,env_steps,episodes,updates,success_rate,actor_loss,critic_loss,rnd_loss,"
     "weight_mean,weight_max,time_total_s,time_env_s,time_update_s";

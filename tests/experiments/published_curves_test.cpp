@@ -1,4 +1,4 @@
-// Tests of experiments/published_curves: the published points as the specification gives them
+// Tests of experiments/published_curves: the published points as read off the published figures
 // (a few checked one by one), the curve names that match them, and the source names.
 
 #include "experiments/published_curves.h"

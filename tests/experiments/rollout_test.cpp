@@ -333,8 +333,8 @@ TEST_F(RolloutTest, SameCommandGivesIdenticalCsv) {
   }
 }
 
-// Under 30 full +x actions the grip stops where MuJoCo 2.2.2's does (fetch_mj trace reach:
-// x 1.548183); with --approximate-joints about 2 cm further.
+// Under 30 full +x actions the grip stops where MuJoCo 2.2.2's does (a trace of the same actions on
+// the Gymnasium-Robotics Reach scene: x 1.548183); with --approximate-joints about 2 cm further.
 TEST_F(RolloutTest, TheArmStopsAtMujocosReachUnlessApproximate) {
   const std::string actions = path("plus_x.actions");
   {

@@ -1,6 +1,6 @@
 // Tests of the TensorBoard event writer: CRC-32C test vectors, the TFRecord framing and the
-// hand-encoded Event bytes against the spec, a written file read back, resume (a second file in
-// the folder), and corruption detected.
+// hand-encoded Event bytes against the TFRecord and tensorflow.Event (proto3) encodings, a written
+// file read back, resume (a second file in the folder), and corruption detected.
 
 #include "experiments/tensorboard_writer.h"
 

@@ -1,14 +1,14 @@
 // Tests of rl/ddpg_learner, the heart of the learner. A small learner (obs 5, goal 3, act 4, two
 // hidden layers of 16) updates on a batch of 2 workers x 6 samples, and its actor and critic
-// gradients are compared with central finite differences of the losses of spec section 9.1,
-// evaluated in double by an independent forward pass of the four networks written here from the
-// parameters captured before the update:
+// gradients are compared with central finite differences of the losses of the NSR reference's
+// agent.py, evaluated in double by an independent forward pass of the four networks written here
+// from the parameters captured before the update:
 //   y   = clamp(r + γ Q_targ(x', π_targ(x')), -1/(1-γ), 0)                      (constant)
 //   L_Q = Σ_k mean_{i∈k} (wc_i (y_i - Q(x_i, a_i)))²
 //   L_π = Σ_k [ -mean_{i∈k} wa_i Q(x_i, π(x_i)) + action_l2 mean_{i∈k, j} π_ij² ]  (critic fixed)
 // Also: the weights as constants (scaling laws), the reported losses, the per-worker sum, thread
 // counts and determinism, the Adam steps, the soft target update, act(), the parameter counts of
-// spec section 7 and the errors.
+// the reference's networks and the errors.
 
 #include "rl/ddpg_learner.h"
 
@@ -134,7 +134,7 @@ MatrixXd stack(const MatrixXd& top, const MatrixXd& bottom) {
 }
 
 // The learner's four networks and settings captured (before an update) in double, with the
-// losses of spec section 9.1 as functions of the actor's and the critic's parameters.
+// losses of the reference's agent.py as functions of the actor's and the critic's parameters.
 struct Reference {
   Reference(const DdpgLearner& learner, const UpdateBatch& batch)
       : settings(learner.settings()),
@@ -447,7 +447,7 @@ TEST(DdpgLearnerTest, SameSeedRunsAreBitIdentical) {
 // Construction, Adam steps, targets, acting
 // ---------------------------------------------------------------------------------------------
 
-// Spec section 2 defaults, and the construction: actor then critic from the stream, targets hard
+// The reference's defaults, and the construction: actor then critic from the stream, targets hard
 // copies.
 TEST(DdpgLearnerTest, DefaultsAndConstruction) {
   const DdpgSettings defaults;
@@ -474,7 +474,8 @@ TEST(DdpgLearnerTest, DefaultsAndConstruction) {
   EXPECT_FLOAT_EQ(learner->actor_optimizer().settings().learning_rate, 1e-3f);
 }
 
-// Parameter counts of spec section 7 for the real sizes with the default settings.
+// Parameter counts of the reference's networks (models.py) for the real sizes with the default
+// settings.
 TEST(DdpgLearnerTest, ParameterCountsMatchSpec) {
   Random random(1);
   const DdpgLearner push(25, 3, 4, 2, 1, random);

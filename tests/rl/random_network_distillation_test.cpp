@@ -1,8 +1,8 @@
-// Tests of rl/random_network_distillation: the shapes and parameter counts of spec section 7, the
-// initialisation order, the novelty (a SUM over the 128 outputs of squared differences) against
-// the two networks run separately and against an independent double forward, the gradient of the
-// RND loss mean_i n_i w.r.t. the predictor against double finite differences, training on a fixed
-// batch, the frozen target, the errors and the checkpoint round trip.
+// Tests of rl/random_network_distillation: the shapes and parameter counts of the NSR reference's
+// rnd.py, the initialisation order, the novelty (a SUM over the 128 outputs of squared differences)
+// against the two networks run separately and against an independent double forward, the gradient
+// of the RND loss mean_i n_i w.r.t. the predictor against double finite differences, training on a
+// fixed batch, the frozen target, the errors and the checkpoint round trip.
 
 #include "rl/random_network_distillation.h"
 
@@ -91,9 +91,9 @@ VectorXd first_step_gradient(const RandomNetworkDistillation& rnd) {
 // Shapes and initialisation
 // ---------------------------------------------------------------------------------------------
 
-// Spec section 7: target o -> 128 -> ReLU -> 128, predictor o -> 128 -> ReLU -> 128 -> ReLU ->
-// 128, identity outputs, and the parameter counts for the real observation sizes (25: Push,
-// PickAndPlace, Slide; 10: Reach). The predictor's Adam has lr 1e-4.
+// The NSR reference's rnd.py: target o -> 128 -> ReLU -> 128, predictor
+// o -> 128 -> ReLU -> 128 -> ReLU -> 128, identity outputs, and the parameter counts for the real
+// observation sizes (25: Push, PickAndPlace, Slide; 10: Reach). The predictor's Adam has lr 1e-4.
 TEST(RandomNetworkDistillationTest, ShapesAndParameterCounts) {
   Random random(1);
   const RandomNetworkDistillation rnd25(25, 4, random);

@@ -1,5 +1,6 @@
 // MuJoCo's geom parameters, their mixing into a contact's and the pyramid's regulariser, against
-// the contact dump of the Push scene after setup (MuJoCo 2.2.2, fetch-tasks.md 6.4).
+// the contact dump of the Push scene after setup (measured with MuJoCo 2.2.2 on the
+// Gymnasium-Robotics Fetch scenes).
 
 #include "sim/contact_material.h"
 

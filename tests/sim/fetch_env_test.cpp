@@ -1,6 +1,8 @@
 // Tests of the four Fetch tasks as goal environments (sim/fetch_env, sim/fetch_task) against the
-// Gymnasium-Robotics semantics (fetch-tasks.md sections 1-4) and the MuJoCo 2.2.2 reference
-// numbers (reference-numbers.md sections 3-6).
+// Gymnasium-Robotics semantics (the task registry and parameters, step, observation, reward,
+// setup, reset and goal sampling of its fetch_env.py and task files) and the numbers measured with
+// MuJoCo 2.2.2 on the Gymnasium-Robotics Fetch scenes (the state after setup, sampling bounds,
+// responses and scripted policies).
 
 #include "sim/fetch_env.h"
 
@@ -27,7 +29,8 @@ namespace nsr::sim {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// Constants of the benchmark (fetch-tasks.md sections 1-5, reference-numbers.md section 3)
+// Constants of the benchmark (Gymnasium-Robotics' task files and scene XMLs; the state after the
+// setup measured with MuJoCo 2.2.2 on the Gymnasium-Robotics Fetch scenes)
 // ---------------------------------------------------------------------------------------------
 
 constexpr double kDt = 0.04;                    // 20 substeps x 0.002 s
@@ -40,7 +43,8 @@ const std::vector<std::string> kTasks = {"FetchReach", "FetchPush", "FetchPickAn
                                          "FetchSlide"};
 const std::vector<std::string> kObjectTasks = {"FetchPush", "FetchPickAndPlace", "FetchSlide"};
 
-// initial_gripper_xpos after setup, v4 (reference-numbers.md 3.1).
+// initial_gripper_xpos after the setup, measured with MuJoCo 2.2.2 on the Gymnasium-Robotics
+// Fetch scenes (v4 envs).
 Eigen::Vector3d reference_initial_grip(const std::string& task) {
   if (task == "FetchReach") return {1.341855, 0.749101, 0.534707};
   if (task == "FetchPush") return {1.348206, 0.748949, 0.413618};
@@ -61,7 +65,7 @@ bool bit_equal(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return a.size() == b.size() && (a.array() == b.array()).all();
 }
 
-// The observation's named fields (fetch-tasks.md section 3, object tasks).
+// The observation's named fields (the layout of Gymnasium-Robotics' FetchEnv, object tasks).
 struct ObjectObs {
   explicit ObjectObs(const Eigen::VectorXd& o)
       : grip_pos(o.segment<3>(0)),
@@ -99,7 +103,7 @@ Eigen::Matrix3d rot_x(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::U
 Eigen::Matrix3d rot_y(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).matrix(); }
 Eigen::Matrix3d rot_z(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).matrix(); }
 
-// rotations.mat2euler written out from fetch-tasks.md section 3, independently of sim/.
+// mat2euler of Gymnasium-Robotics' utils/rotations.py written out, independently of sim/.
 Eigen::Vector3d mat2euler_formula(const Eigen::Matrix3d& R) {
   const double cy = std::hypot(R(2, 2), R(1, 2));
   if (cy > 1e-4)
@@ -202,7 +206,7 @@ bool grasp_cube(FetchEnv& env) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Registry and spec (fetch-tasks.md sections 1, 2)
+// Registry and spec (Gymnasium-Robotics' __init__.py registrations, task files, fetch_env.py)
 // ---------------------------------------------------------------------------------------------
 
 TEST(FetchEnvSpec, SizesOfEveryIdIncludingDense) {
@@ -297,7 +301,7 @@ TEST(FetchEnvSpec, WrongActionSizeThrows) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// mat2euler (fetch-tasks.md section 3)
+// mat2euler (Gymnasium-Robotics' utils/rotations.py)
 // ---------------------------------------------------------------------------------------------
 
 TEST(Mat2Euler, KnownRotations) {
@@ -345,7 +349,7 @@ TEST(Mat2Euler, GimbalLockBranch) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Observation (fetch-tasks.md section 3)
+// Observation (Gymnasium-Robotics' FetchEnv, generate_mujoco_observations in fetch_env.py)
 // ---------------------------------------------------------------------------------------------
 
 // Every field of the 25-D observation is the quantity it names, after reset and after steps.
@@ -576,7 +580,7 @@ TEST(FetchEnvObservation, ObjectVelocityIsTheDerivativeOfItsPose) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Rewards (fetch-tasks.md section 2)
+// Rewards (Gymnasium-Robotics' fetch_env.py, compute_reward)
 // ---------------------------------------------------------------------------------------------
 
 TEST(FetchEnvReward, BatchEqualsPerSampleSparseAndDense) {
@@ -660,7 +664,8 @@ TEST(FetchEnvReward, WrongShapesThrow) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Reset and goal sampling statistics (fetch-tasks.md section 4, reference-numbers.md section 4)
+// Reset and goal sampling statistics (Gymnasium-Robotics' fetch_env.py rules, _reset_sim and
+// _sample_goal, with the initial gripper positions measured with MuJoCo 2.2.2)
 // ---------------------------------------------------------------------------------------------
 
 struct ResetSamples {
@@ -741,7 +746,7 @@ TEST(FetchEnvReset, ObjectAndGoalStatistics) {
         EXPECT_LE(d.maxCoeff(), 0.1) << "reset " << i;
       }
     }
-    // Objects and goals lie over the table (fetch-tasks.md 5.2).
+    // Objects and goals lie over the table (the table tops of the task XMLs).
     const Eigen::Vector4d table = task == "FetchSlide"
                                       ? Eigen::Vector4d(0.6994, 1.9494, 0.3002, 1.2002)
                                       : Eigen::Vector4d(1.05, 1.55, 0.40, 1.10);
@@ -858,7 +863,7 @@ TEST(FetchEnvDeterminism, DifferentSeedsDifferentStarts) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// State after setup (reference-numbers.md section 3.1)
+// State after setup (measured with MuJoCo 2.2.2 on the Gymnasium-Robotics Fetch scenes)
 // ---------------------------------------------------------------------------------------------
 
 TEST(FetchEnvSetup, SettledCubeHeight) {
@@ -924,9 +929,9 @@ TEST(FetchEnvSetup, InitialGripperPositions) {
 }
 
 // The blocked fingers are the MJCF's slides: the setup pull's contacts open the left one a little
-// against its damping, and the first observation carries it, as MuJoCo's does (fetch-tasks.md
-// section 3: Push (r, l) = (-0.000002, 0.001252), Slide (-0.000002, 0.001472), measured with
-// MuJoCo 2.2.2). A step puts them back at 0.
+// against its damping, and the first observation carries it, as MuJoCo's does (Push
+// (r, l) = (-0.000002, 0.001252), Slide (-0.000002, 0.001472), measured with MuJoCo 2.2.2 on the
+// Gymnasium-Robotics Fetch scenes). A step puts them back at 0.
 TEST(FetchEnvSetup, BlockedFingersEndTheSetupAsMujocos) {
   const std::vector<std::pair<std::string, Eigen::Vector2d>> cases = {
       {"FetchPush", {-0.000002, 0.001252}}, {"FetchSlide", {-0.000002, 0.001472}}};
@@ -942,8 +947,9 @@ TEST(FetchEnvSetup, BlockedFingersEndTheSetupAsMujocos) {
 }
 
 // The object starts half-sunk as the MJCF puts it and the soft contacts push it out during the
-// setup, with MuJoCo's free-joint damping; it leaves the setup in MuJoCo's state (MuJoCo 2.2.2,
-// measured with ../shared/tools/mujoco_fetch: qpos and qvel of object0:joint after _env_setup).
+// setup, with MuJoCo's free-joint damping; it leaves the setup in MuJoCo's state (MuJoCo 2.2.2
+// on the Gymnasium-Robotics scene, measured through a small MuJoCo harness outside this
+// repository: qpos and qvel of object0:joint after _env_setup).
 // The cube is still rising; the puck rocks on its rim about x and creeps, and every episode
 // starts so (a reset restores this velocity).
 TEST(FetchEnvSetup, ObjectEndsTheSetupInMujocosState) {

@@ -1,5 +1,6 @@
-// Tests of the Fetch robot in Bullet against the benchmark's reference numbers
-// (reference-numbers.md sections 2, 3 and 5; MuJoCo 2.2.2 on the Gymnasium-Robotics scenes).
+// Tests of the Fetch robot in Bullet against the benchmark's reference numbers: forward
+// kinematics, the state after the setup and the responses to full actions, measured with MuJoCo
+// 2.2.2 on the Gymnasium-Robotics Fetch scenes.
 
 #include "sim/fetch_robot.h"
 
@@ -56,7 +57,8 @@ double pointing_down_error(const FetchRobot& robot) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Forward kinematics (reference-numbers.md 2.2; MJCF values, 1 mm tolerance)
+// Forward kinematics (MJCF values: mj_kinematics of MuJoCo 2.2.2 on the Gymnasium-Robotics
+// scenes; 1 mm tolerance)
 // ---------------------------------------------------------------------------------------------
 
 struct FkCase {
@@ -117,7 +119,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const testing::TestParamInfo<FkCase>& info) { return std::string(info.param.name); });
 
 // ---------------------------------------------------------------------------------------------
-// Setup (reference-numbers.md 3.1)
+// Setup (measured with MuJoCo 2.2.2 on the Gymnasium-Robotics Fetch scenes)
 // ---------------------------------------------------------------------------------------------
 
 // With gripper_extra_height 0.2 the weld brings the grip point to (1.3419, 0.7491, 0.5347).
@@ -132,7 +134,8 @@ TEST(FetchRobotSetup, GripRestsAtReferencePointingDown) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Responses to full actions (reference-numbers.md 5)
+// Responses to full actions (measured with MuJoCo 2.2.2 on the Gymnasium-Robotics Fetch scenes,
+// v4, from the state after the setup)
 // ---------------------------------------------------------------------------------------------
 
 // +x: 0.025-0.040 m per step while the arm is free, saturating near x = 1.54 (arm stretched).

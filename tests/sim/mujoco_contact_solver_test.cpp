@@ -1,6 +1,6 @@
-// MuJoCo's soft pyramidal contacts in the Fetch scenes, held to MuJoCo 2.2.2's numbers on the
-// Gymnasium-Robotics scenes (fetch-tasks.md 6.4 and 7.1, measured there): the contacts after
-// the Push setup, the fingers' press and relaxation, and a cube's friction.
+// MuJoCo's soft pyramidal contacts in the Fetch scenes, held to numbers measured with MuJoCo
+// 2.2.2 on the Gymnasium-Robotics scenes: the contacts after the Push setup, the fingers' press
+// and relaxation, and a cube's friction.
 
 #include "sim/mujoco_contact_solver.h"
 
@@ -146,8 +146,9 @@ TEST(MujocoContacts, PushSetupPressesTheFingersIntoTheTableAsMujoco) {
   // The weld presses with about 86 kN (MuJoCo's weld force after setup).
   EXPECT_NEAR(c.finger_force_N, 86000.0, 10000.0);
   // MuJoCo: grip z 0.413618 after setup; released by zero actions (the weld re-anchored at the
-  // pressed gripper) the fingers rise out of the table to 0.416591, 0.418461, 0.419438 and
-  // 0.419515 after 1-4 steps (fetch_mj trace push of four zero actions, MuJoCo 2.2.2).
+  // pressed gripper) the fingers rise out of the table to 0.416591, 0.418461, 0.419438 and 0.419515
+  // after 1-4 steps (a MuJoCo 2.2.2 trace of four zero actions on the Gymnasium-Robotics Push
+  // scene).
   EXPECT_NEAR(env->initial_gripper_position().z(), 0.413618, 0.001);
   env->reset(std::uint64_t{0});
   const double mujoco_z[] = {0.416591, 0.418461, 0.419438, 0.419515};

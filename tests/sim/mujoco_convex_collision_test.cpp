@@ -2,7 +2,8 @@
 // round-wall normal, and the Slide puck on its table, whose one MPR contact the contact solver
 // makes itself (MujocoContactSolver::add_convex_contacts), against numbers measured with MuJoCo
 // (3.5.1 with nativeccd and multiccd off, i.e. MuJoCo 2.2's libccd MPR contact; its settled puck
-// equals the 2.2.2 value of fetch-tasks.md 5.3 to 4 micrometres).
+// equals the settled height measured with MuJoCo 2.2.2 on the Gymnasium-Robotics Slide scene to
+// 4 micrometres).
 
 #include "sim/mujoco_convex_collision.h"
 
@@ -172,8 +173,9 @@ TEST(PuckOnTable, FirstSubstepEqualsMuJoCos) {
   EXPECT_LT((w - Eigen::Vector3d(-1.3516, 1.2331, -0.0318)).norm(), 0.01 * 1.83) << w.transpose();
 }
 
-// fetch-tasks.md 5.3: after the benchmark's 200 setup substeps MuJoCo's puck sits at z 0.414019,
-// xy (1.699789, 1.100167), nearly upright; it keeps rocking on its rim at that height.
+// Measured with MuJoCo 2.2.2 on the Gymnasium-Robotics Slide scene: after the benchmark's 200 setup
+// substeps MuJoCo's puck sits at z 0.414019, xy (1.699789, 1.100167), nearly upright; it keeps
+// rocking on its rim at that height.
 TEST(PuckOnTable, SettlesAtMuJoCosHeightAndStaysThere) {
   PuckOnTable scene({1.7, 1.1, 0.41});
   scene.world.step(200);

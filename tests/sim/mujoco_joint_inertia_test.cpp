@@ -208,13 +208,13 @@ TEST(MujocoJointInertia, RejectsBadJoints) {
 }
 
 TEST(MujocoJointInertia, ExactJointsGiveMujocosSetups) {
-  // initial_gripper_xpos of MuJoCo 2.2.2 (reference-numbers.md 3.1). With the armature as link
-  // inertia and the rotation-vector weld the Push and Slide setups end 5.0 and 6.1 mm from it.
-  // The exact model, measured: Push 0.24, Slide 0.30, Reach and PickAndPlace 0.10 mm (with
-  // sequential impulses instead of the Newton solve 0.47 and 0.63 mm). Without
-  // the base's slides (a fixed base) Push and Slide ended 3.1 and 2.9 mm off: MuJoCo's solver
-  // finds the weld's forces with the base free as far as its floor contacts let it, which also
-  // MuJoCo with a fixed base does not (fetch_mj with the slides' armature at 1e12: Push
+  // initial_gripper_xpos of MuJoCo 2.2.2 (measured on the Gymnasium-Robotics Fetch scenes). With
+  // the armature as link inertia and the rotation-vector weld the Push and Slide setups end 5.0
+  // and 6.1 mm from it. The exact model, measured: Push 0.24, Slide 0.30, Reach and PickAndPlace
+  // 0.10 mm (with sequential impulses instead of the Newton solve 0.47 and 0.63 mm). Without the
+  // base's slides (a fixed base) Push and Slide ended 3.1 and 2.9 mm off: MuJoCo's solver finds
+  // the weld's forces with the base free as far as its floor contacts let it, which also MuJoCo
+  // with a fixed base does not (MuJoCo 2.2.2 with the slides' armature set to 1e12: Push
   // 1.351298, here with a fixed base 1.351275); with Bullet's 2 base-floor contacts instead of
   // MuJoCo's 3 plane-mesh ones, 0.62 and 1.07 mm.
   const std::vector<std::pair<std::string, Eigen::Vector3d>> cases = {
@@ -234,8 +234,9 @@ TEST(MujocoJointInertia, ExactJointsGiveMujocosSetups) {
 
 TEST(MujocoJointInertia, ExactTorsoRisesFromBelowItsLimitAsMujocos) {
   // The MJCF starts the torso at qpos0 = 0, 3.86 cm below its lower limit; the soft limit lifts
-  // it against its damping of 1e7 through every episode. MuJoCo 2.2.2 (fetch_mj, FetchReach,
-  // zero actions): 1.250 mm after the setup, 1.382 / 2.556 / 7.365 mm after 1 / 10 / 50 steps.
+  // it against its damping of 1e7 through every episode. MuJoCo 2.2.2 (the Gymnasium-Robotics
+  // FetchReach scene, zero actions): 1.250 mm after the setup, 1.382 / 2.556 / 7.365 mm after
+  // 1 / 10 / 50 steps.
   FetchTaskConfig config = FetchTaskConfig::from_id("FetchReach");
   config.exact_mujoco_joints = true;
   FetchEnv env(config);
@@ -256,10 +257,10 @@ TEST(MujocoJointInertia, ExactTorsoRisesFromBelowItsLimitAsMujocos) {
 }
 
 TEST(MujocoJointInertia, ExactJointsSaturateAtMujocosReachUnderFullPlusX) {
-  // fetch_mj trace reach of 30 actions (1, 0, 0, 0) from the env's start (MuJoCo 2.2.2): the arm
-  // straightens (elbow_flex 0) and the grip stops at x 1.547276 after 20 steps, 1.548183 after
-  // 30, gripper_link's quaternion (0.7427, 0, 0.6696, 0). The approximation reaches 1.55-1.57:
-  // its orientation rows lack MuJoCo 2.2.2's translational regulariser.
+  // A MuJoCo 2.2.2 trace of 30 actions (1, 0, 0, 0) on the Gymnasium-Robotics Reach scene from the
+  // env's start: the arm straightens (elbow_flex 0) and the grip stops at x 1.547276 after 20
+  // steps, 1.548183 after 30, gripper_link's quaternion (0.7427, 0, 0.6696, 0). The approximation
+  // reaches 1.55-1.57: its orientation rows lack MuJoCo 2.2.2's translational regulariser.
   FetchTaskConfig config = FetchTaskConfig::from_id("FetchReach");
   config.exact_mujoco_joints = true;
   FetchEnv env(config);

@@ -1,12 +1,13 @@
-// Replays MuJoCo 2.2.2 reference traces (tests/data/mujoco_traces/, copied from the benchmark's
-// reference traces) in the Bullet tasks and compares the paths: the grip point after reset and
+// Replays MuJoCo 2.2.2 reference traces (tests/data/mujoco_traces/: runs of MuJoCo 2.2.2 on the
+// Gymnasium-Robotics Fetch scenes, recorded with a MuJoCo harness outside this repository and
+// copied as numbers) in the Bullet tasks and compares the paths: the grip point after reset and
 // after every action, and for the object tasks the object's final position. Each replay starts
 // from the env's own setup, as MuJoCo's trace does from MuJoCo's: the same actions, goal and
 // object xy, no other override.
 //
-// The bounds are the contact model's acceptance: mean grip distance <= 5 mm, max <= 15 mm, final
-// object within 15 mm. The traces that do not meet all of them yet are held to what they reach
-// (ReplayBounds below; docs/physics.md reports every trace's figures).
+// The bounds are the project's fidelity target for the contact model: mean grip distance <= 5 mm,
+// max <= 15 mm, final object within 15 mm. The traces that do not meet all of them yet are held to
+// what they reach (ReplayBounds below; docs/physics.md reports every trace's figures).
 
 #include <gtest/gtest.h>
 
@@ -200,13 +201,13 @@ Replay replay(const std::string& id, const std::string& name, const ReplayBounds
   return r;
 }
 
-// Every trace with its bounds. Where a trace does not meet the acceptance yet (mean 5 mm,
+// Every trace with its bounds. Where a trace does not meet the fidelity target yet (mean 5 mm,
 // max 15 mm, object 15 mm) it is held to what it reaches, with the reason.
 struct TraceCase {
   std::string name;
   std::string id;
   ReplayBounds bounds;
-  std::string why;  // where a bound is looser than the acceptance's, or tighter for the demos
+  std::string why;  // where a bound is looser than the target's, or tighter for the demos
 };
 
 const std::vector<TraceCase> kTraces = {

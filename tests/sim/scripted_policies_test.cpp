@@ -1,6 +1,7 @@
 // The scripted policies solve the Fetch tasks in this simulator and random actions do not
-// (reference-numbers.md section 6: MuJoCo gives Reach 100 %, PickAndPlace 95.5 % with the
-// OpenAI script; random actions 0.7-4 % at the final step).
+// (measured with MuJoCo 2.2.2 on the Gymnasium-Robotics Fetch scenes, v4 reset and goal rules,
+// success at step 50: MuJoCo gives Reach 100 %, PickAndPlace 95.5 % with the OpenAI script;
+// random actions 0.7-4 % at the final step).
 
 #include <gtest/gtest.h>
 
@@ -129,15 +130,16 @@ TEST(ScriptedPoliciesTest, PickAndPlaceScriptSolvesFetchPickAndPlace) {
 TEST(ScriptedPoliciesTest, PushPolicySolvesFetchPush) {
   PushPolicy policy;
   const Evaluation e = evaluate("FetchPush", &policy, 200);
-  // Every one of seeds 0-199 (issue 11's acceptance), the far corners included.
+  // Every one of seeds 0-199 (the project's target for the scripted Push policy), the far
+  // corners included.
   EXPECT_GE(e.rate(), 1.0) << e.report();
 }
 
 TEST(ScriptedPoliciesTest, SlidePolicyBeatsRandomOnFetchSlide) {
   auto policy = make_scripted_policy(FetchTaskKind::kSlide);
   const Evaluation e = evaluate("FetchSlide", policy.get(), 200);
-  // 61 % over seeds 0-199 (issue 11 asks 60 %); the chaotic creep after the slide spreads the
-  // ends, so a change of rounding moves it by a few points.
+  // 61 % over seeds 0-199 (the project's target for the scripted Slide policy is 60 %); the chaotic
+  // creep after the slide spreads the ends, so a change of rounding moves it by a few points.
   EXPECT_GE(e.rate(), 0.55) << e.report();
 }
 

@@ -1,5 +1,6 @@
 // MuJoCo's soft joint limits on the Fetch arm, held to MuJoCo 2.2.2's own excursion past a limit
-// (fetch_mj trace reach of the reach_random_301 actions on the Gymnasium-Robotics scene).
+// (a MuJoCo 2.2.2 trace of the reach_random_301 actions of tests/data/mujoco_traces on the
+// Gymnasium-Robotics Reach scene).
 
 #include "sim/soft_joint_limit_constraint.h"
 
