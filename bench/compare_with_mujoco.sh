@@ -3,9 +3,12 @@
 #
 #   bench/compare_with_mujoco.sh FETCH_MJ [STEPS] [REPEATS]
 #
-# FETCH_MJ: a build of the MuJoCo Fetch harness (`fetch_mj`, a developer's tool outside this
-# project; it finds the original scene files through its FETCH_ASSETS variable). For each task and
-# each repeat, interleaved so that both see the same machine:
+# FETCH_MJ: an executable that steps the Gymnasium-Robotics Fetch scenes in MuJoCo 2.2.2 (the
+# `fetch_mj` harness, a small C++ tool kept outside this repository, docs/physics.md; it reads the
+# scene XMLs from the folder its FETCH_ASSETS variable names): `FETCH_MJ bench TASK STEPS --seed 1`
+# (TASK reach, push, pick or slide) must run STEPS env steps of random actions with a reset every
+# 50 and print a line `env_steps_per_s N`. For each task and each repeat, interleaved so that both
+# see the same machine:
 #   1. `fetch_mj bench TASK STEPS`: MuJoCo's env steps/s (random actions, resets every 50 steps)
 #      and its whole-process wall time;
 #   2. build/bench/task_step_bench for the task, given that MuJoCo figure: the per-step ratio

@@ -10,9 +10,9 @@ included), env steps per wall-clock second:
   2. Python: nsr_bullet.FetchEnv(task), actions pre-generated as float64 arrays of shape (4,).
 Then FetchPush with 2 envs on 1 and 2 threads: task_step_bench's BM_VectorPush2Envs against
 nsr_bullet.VectorEnv (its next-step autoreset stands for the reset every 50 steps; both envs'
-steps counted). Prints the best of --repeats runs of each (C++ and Python runs interleaved),
-the Python/C++ ratios (acceptance: >= 0.85, Python at most 15 % slower), the 2-thread vector
-env against the single Python env (acceptance: >= 1.8x), and the CPU model.
+steps counted). Prints the best of --repeats runs of each (C++ and Python runs interleaved), the
+Python/C++ ratios (the project's target: >= 0.85, Python at most 15 % slower), the 2-thread
+vector env against the single Python env (target: >= 1.8x), and the CPU model.
 
 --seconds sets the Python measurements' length; the C++ benchmarks declare MinTime(3.0), which
 google benchmark (1.7) prefers to --benchmark_min_time, so theirs take at least 3 s each.

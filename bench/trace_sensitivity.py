@@ -3,17 +3,20 @@
 
     bench/trace_sensitivity.py FETCH_MJ TRACE [--copies N] [--seed S] [--steps-before K]
 
-FETCH_MJ: a build of the MuJoCo Fetch harness (`fetch_mj`, a developer's tool outside this
-project; it finds the original scene files through its FETCH_ASSETS variable). TRACE: a trace of
-tests/data/mujoco_traces (its .actions file beside it), e.g. slide_demo_b.
+FETCH_MJ: an executable that steps the Gymnasium-Robotics Fetch scenes in MuJoCo 2.2.2 (the
+`fetch_mj` harness, a small C++ tool kept outside this repository, docs/physics.md; it reads the
+scene XMLs from the folder its FETCH_ASSETS variable names): `FETCH_MJ trace ENV ACTIONS --obj X Y
+--goal X Y Z` must replay the action file from the env's setup with that object xy and goal and
+print one row per step whose 5th and 6th columns are the object's x and y ('#' lines aside).
+TRACE: a trace of tests/data/mujoco_traces (its .actions file beside it), e.g. slide_demo_b.
 
 Makes N copies of the trace's action file, each with one component (x, y or z) of one of its first
 K actions moved by +-1e-6 (the last digit the files carry: 50 nm of the pusher's target), replays
 each in MuJoCo (`fetch_mj trace`) and here (`nsr rollout --actions`) from the same start, and
-prints for both simulators the mean final object position, how far the copies end from it, and
-how far apart the two means and the two unperturbed replays are. Where MuJoCo's own copies scatter
-by more than an acceptance bound, the unperturbed replay's distance says nothing at that bound; the
-means' distance does.
+prints for both simulators the mean final object position, how far the copies end from it, and how
+far apart the two means and the two unperturbed replays are. Where MuJoCo's own copies scatter by
+more than a bound, the unperturbed replay's distance says nothing at that bound; the means'
+distance does.
 """
 import argparse
 import csv
@@ -37,7 +40,7 @@ def fail(message):
 
 
 def read_header(trace_path):
-    """The trace's task name (fetch_mj's), object xy and goal, from its '#' lines."""
+    """The trace's task name (the harness's, e.g. push), object xy and goal, from its '#' lines."""
     header = {}
     with open(trace_path) as trace:
         for line in trace:

@@ -1,4 +1,4 @@
-# The results campaign of issue 12: the NSR paper's curves at the paper's protocol, held against
+# The results campaign: the NSR paper's curves at the paper's protocol, held against
 # the published MuJoCo curves. `nsr campaign run` runs these jobs in this order (finished runs
 # are skipped, stopped ones resumed), `nsr campaign collect` copies the finished runs into
 # results/<figure>/ and rewrites the tables in results/README.md (see that file).

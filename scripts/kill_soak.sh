@@ -1,12 +1,11 @@
 #!/usr/bin/env bash
-# kill -9 soak (issue 14, item 5): kills `nsr train` and then `nsr sweep` (3 seeds, 2 jobs) with
-# SIGKILL at random moments KILLS times each, starts them again after every kill (`nsr train
-# --resume RUN`, or the run anew when it was killed before its first checkpoint, as a sweep
-# does; the sweep simply again), and compares their final checkpoints and progress.csv with
-# uninterrupted runs of the same config: byte for byte except the declared wall-clock fields
-# (progress.csv's time_total_s, time_env_s, time_update_s; the checkpoint's three trainer times
-# and its checksum, which covers them). Prints a summary; exit status 0 when every kill was
-# survived with identical files.
+# kill -9 soak: kills `nsr train` and then `nsr sweep` (3 seeds, 2 jobs) with SIGKILL at random
+# moments KILLS times each, starts them again after every kill (`nsr train --resume RUN`, or the
+# run anew when it was killed before its first checkpoint, as a sweep does; the sweep simply
+# again), and compares their final checkpoints and progress.csv with uninterrupted runs of the
+# same config: byte for byte except the declared wall-clock fields (progress.csv's time_total_s,
+# time_env_s, time_update_s; the checkpoint's three trainer times and its checksum, which covers
+# them). Prints a summary; exit status 0 when every kill was survived with identical files.
 #
 #   scripts/kill_soak.sh [KILLS] [SEED]      # defaults: 10 kills, seed 1
 #

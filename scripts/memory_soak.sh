@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Memory over a long run (issue 14, item 7): runs `nsr train` on a paper-protocol config with a
-# shortened replay buffer, samples its resident memory every few seconds, and reports whether
-# it stays flat once the buffers are full.
+# Memory over a long run: runs `nsr train` on a paper-protocol config with a shortened replay
+# buffer, samples its resident memory every few seconds, and reports whether it stays flat once
+# the buffers are full.
 #
 #   scripts/memory_soak.sh [MINUTES] [KEY=VALUE ...]
 #

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Thins and plots the samples of scripts/memory_soak.sh (issue 14, item 7).
+"""Thins and plots the samples of scripts/memory_soak.sh (memory over a long run).
 
     python3 scripts/plot_memory_soak.py SOAK_DIR/memory.csv --fill-cycle 50 \
         --cycles-per-epoch 50 --out docs/memory_soak/memory_soak
