@@ -1,8 +1,8 @@
 # nsr-bullet run metadata
-git_commit: 074f1cf0eb88b155814fd45041af59b11b5e7241
-git_dirty: false
-simulator: "e5073e3e1d04a1b8"
-started: 2026-12-21T17:22:58+0000
+git_commit: 6c771e1ecf41f91b1bb25a5a967b99bd59f5a37e
+git_dirty: true
+simulator: "030f2cb8375e5896"
+started: 2026-12-25T10:04:35+0000
 host: vm
 cpu: "AMD EPYC"
 cpu_count: 2
