@@ -106,6 +106,16 @@ int run_mpi(int processes, std::vector<std::vector<float>>& records, std::string
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
   ::setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 1);
+#if defined(__SANITIZE_ADDRESS__)
+  // Under ASan the ranks record whole allocation stacks (the slow unwinder): Debian's OpenMPI is
+  // built without frame pointers, so the fast one stops in it at the first frame, in components
+  // unloaded before the leak report, and only whole stacks reach the libmpi and libopen-pal
+  // frames that scripts/sanitizers/lsan.supp names.
+  const char* asan_options = std::getenv("ASAN_OPTIONS");
+  const std::string rank_options =
+      std::string(asan_options != nullptr ? asan_options : "") + ":fast_unwind_on_malloc=0";
+  ::setenv("ASAN_OPTIONS", rank_options.c_str(), 1);
+#endif
   const std::string command = "'" + std::string(NSR_MPIRUN) + "' -np " + std::to_string(processes) +
                               " --oversubscribe --bind-to none --mca pml ob1 --mca btl self,vader"
                               " --timeout 120 '" NSR_MPI_EQUIVALENCE_PROGRAM "' '" +
