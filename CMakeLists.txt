@@ -113,6 +113,7 @@ find_package(Threads REQUIRED)
 # ---------------------------------------------------------------------------------------------
 # Libraries and programs, one library per code folder
 # ---------------------------------------------------------------------------------------------
+add_subdirectory(io)
 add_subdirectory(rl)
 add_subdirectory(sim)
 add_subdirectory(render)

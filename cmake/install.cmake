@@ -1,11 +1,11 @@
 # `cmake --install build --prefix P`: the nsr program, the libraries with their public headers,
 # the data and a CMake package, laid out as
 #   P/bin/nsr
-#   P/lib/libnsr_{rl,sim,render,experiments}.a
-#   P/include/nsr_bullet/{rl,sim,render,experiments}/*.h   (#include "sim/fetch_env.h")
+#   P/lib/libnsr_{io,rl,sim,render,experiments}.a
+#   P/include/nsr_bullet/{io,rl,sim,render,experiments}/*.h   (#include "sim/fetch_env.h")
 #   P/share/nsr-bullet/{robots,meshes}/, experiments/{plot.py,quickstart.yaml,paper/}
-#   P/lib/cmake/nsr_bullet/   find_package(nsr_bullet): nsr_bullet::goal_env, ::rl, ::sim,
-#                             ::render, ::experiments
+#   P/lib/cmake/nsr_bullet/   find_package(nsr_bullet): nsr_bullet::io, ::goal_env, ::rl,
+#                             ::sim, ::render, ::experiments
 #   P/lib/python3/dist-packages/nsr_bullet/   the Python package (NSR_BUILD_PYTHON)
 # The installed programs find the data relative to themselves (sim/data_directory.h). Included
 # by the top CMakeLists.txt after every library is defined; `cpack -G DEB` packages the same.
@@ -21,7 +21,7 @@ set(NSR_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE
 # ---------------------------------------------------------------------------------------------
 # The libraries, as the package's namespaced targets
 # ---------------------------------------------------------------------------------------------
-set(NSR_INSTALLED_LIBRARIES nsr_goal_env nsr_rl nsr_sim nsr_render nsr_experiments)
+set(NSR_INSTALLED_LIBRARIES nsr_io nsr_goal_env nsr_rl nsr_sim nsr_render nsr_experiments)
 foreach(target IN LISTS NSR_INSTALLED_LIBRARIES)
   string(REPLACE "nsr_" "" export_name "${target}")
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
@@ -37,7 +37,7 @@ install(TARGETS nsr RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 
 # The public headers: every header of the libraries' folders (not the command line's, tests'
 # or bindings').
-foreach(folder rl sim render experiments)
+foreach(folder io rl sim render experiments)
   install(DIRECTORY "${PROJECT_SOURCE_DIR}/${folder}/" DESTINATION "${NSR_INSTALL_INCLUDE_DIR}/${folder}"
           FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE PATTERN "paper" EXCLUDE)
 endforeach()

@@ -71,7 +71,7 @@ set(NSR_TEST_LABELS_rl_mpi_equivalence_test mpi)
 # ---------------------------------------------------------------------------------------------
 # Suites (each folder only once it has a CMakeLists.txt)
 # ---------------------------------------------------------------------------------------------
-foreach(suite IN ITEMS sim rl experiments render fuzz install)
+foreach(suite IN ITEMS io sim rl experiments render fuzz install)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt")
     add_subdirectory(${suite})
   endif()

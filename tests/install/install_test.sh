@@ -18,8 +18,8 @@ fail() { echo "install_test: FAILED: $*" >&2; exit 1; }
 # --- The install --------------------------------------------------------------------------
 cmake --install "$build" --prefix "$scratch/prefix" > "$scratch/install.log"
 prefix=$scratch/prefix
-for path in bin/nsr lib/libnsr_sim.a lib/libnsr_rl.a include/nsr_bullet/sim/fetch_env.h \
-            include/nsr_bullet/rl/goal_env.h share/nsr-bullet/robots/fetch.urdf \
+for path in bin/nsr lib/libnsr_sim.a lib/libnsr_rl.a lib/libnsr_io.a include/nsr_bullet/sim/fetch_env.h \
+            include/nsr_bullet/rl/goal_env.h include/nsr_bullet/io/atomic_file_writer.h share/nsr-bullet/robots/fetch.urdf \
             share/nsr-bullet/experiments/plot.py lib/cmake/nsr_bullet/nsr_bulletConfig.cmake; do
   [ -e "$prefix/$path" ] || fail "$path is not installed"
 done
