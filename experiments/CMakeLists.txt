@@ -30,7 +30,7 @@ set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/required_cpu_features.c
 target_include_directories(nsr_experiments PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>")
 target_compile_features(nsr_experiments PUBLIC cxx_std_20)
 target_compile_definitions(nsr_experiments PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
-target_link_libraries(nsr_experiments PUBLIC nsr_rl nsr_sim nsr_render yaml-cpp)
+target_link_libraries(nsr_experiments PUBLIC nsr_io nsr_rl nsr_sim nsr_render yaml-cpp)
 
 # ---------------------------------------------------------------------------------------------
 # nsr_cpu_check: the startup check of the CPU's instruction sets (cpu_check.h), compiled for the

@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "experiments/atomic_output_file.h"
 #include "experiments/progress_log.h"
 #include "experiments/run_folder.h"
+#include "io/atomic_file_writer.h"
 
 namespace nsr::experiments {
 
@@ -38,7 +38,7 @@ std::string read_if_there(const fs::path& path) {
 bool write_if_changed(const fs::path& path, const std::string& text) {
   std::error_code error;
   if (fs::is_regular_file(path, error) && read_file(path) == text) return false;
-  write_file_atomically(path, text);
+  io::write_file_atomically(path, text);
   return true;
 }
 

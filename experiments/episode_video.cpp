@@ -5,10 +5,9 @@
 
 #include <charconv>
 #include <memory>
-#include <stdexcept>
 
-#include "experiments/atomic_output_file.h"
 #include "experiments/video_cameras.h"
+#include "io/atomic_file_writer.h"
 #include "render/camera.h"
 #include "render/caption.h"
 #include "render/image.h"
@@ -95,39 +94,27 @@ double record_episode_video(sim::FetchEnv& env, const VideoPolicy& policy, int e
                             const VideoSettings& settings, const std::string& path,
                             const std::function<void()>& on_reset) {
   cameras_named(settings.cameras);  // a bad list fails before any file is opened
-  // Every video is finished under its temporary name before the first is renamed into place, so
-  // a failure while rendering or encoding leaves none (only a failed rename, once all are
-  // complete, can leave the earlier ones in place). On a failure the encoders (destroyed first)
-  // remove their ".partial" files, then the files their temporaries.
-  std::vector<std::unique_ptr<AtomicOutputFile>> files;
+  // Every video is finished under its temporary name (io/atomic_file_writer.h) before the first
+  // is renamed into place, so a failure while rendering or encoding leaves none (only a failed
+  // commit, once all are complete, can leave the earlier ones in place). On a failure the
+  // encoders (destroyed first) close their files, then the writers remove them. The encoders
+  // name the videos, not the temporary files, in their errors.
+  std::vector<std::unique_ptr<io::AtomicFileWriter>> files;
   std::vector<std::unique_ptr<render::VideoEncoder>> encoders;
-  try {
-    for (const std::string& file : camera_video_paths(path, settings.cameras)) {
-      files.push_back(std::make_unique<AtomicOutputFile>(file));
-      encoders.push_back(std::make_unique<render::VideoEncoder>(
-          files.back()->temporary_path().string(), settings.width, settings.height, settings.fps));
-    }
-    const double success = render_episode_frames(
-        env, policy, episodes, seed, reset_rejection, settings,
-        [&](const VideoFrame& frame, const render::Image& image) {
-          encoders[frame.camera_index]->add_frame(image);
-        },
-        on_reset);
-    for (const auto& encoder : encoders) encoder->finish();
-    for (const auto& file : files) file->commit();
-    return success;
-  } catch (const std::runtime_error& error) {
-    // The encoders write (and name) the temporary files: name the videos instead.
-    std::string message = error.what();
-    for (const auto& file : files) {
-      const std::string temporary = file->temporary_path().string();
-      const std::string target = file->target_path().string();
-      for (std::size_t at = message.find(temporary); at != std::string::npos;
-           at = message.find(temporary, at + target.size()))
-        message.replace(at, temporary.size(), target);
-    }
-    throw std::runtime_error(message);
+  for (const std::string& file : camera_video_paths(path, settings.cameras)) {
+    files.push_back(std::make_unique<io::AtomicFileWriter>(file));
+    encoders.push_back(std::make_unique<render::VideoEncoder>(*files.back(), settings.width,
+                                                              settings.height, settings.fps));
   }
+  const double success = render_episode_frames(
+      env, policy, episodes, seed, reset_rejection, settings,
+      [&](const VideoFrame& frame, const render::Image& image) {
+        encoders[frame.camera_index]->add_frame(image);
+      },
+      on_reset);
+  for (const auto& encoder : encoders) encoder->finish();
+  for (const auto& file : files) file->commit();
+  return success;
 }
 
 }  // namespace nsr::experiments

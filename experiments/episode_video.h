@@ -83,8 +83,8 @@ double render_episode_frames(sim::FetchEnv& env, const VideoPolicy& policy, int 
 // Records the episodes of render_episode_frames into one MP4 per camera, at
 // camera_video_paths(path, settings.cameras): `path` for the first camera, `<stem>-<camera>.mp4`
 // beside it for each other. Every file is written in full or not at all: the videos are
-// finished under temporary names (experiments/atomic_output_file.h) and renamed into place only
-// once all of them are complete. Returns the success fraction. Throws std::invalid_argument on a
+// finished under temporary names (io/atomic_file_writer.h) and renamed into place only once all
+// of them are complete. Returns the success fraction. Throws std::invalid_argument on a
 // bad camera list, std::runtime_error when rendering or encoding fails, naming the file.
 double record_episode_video(sim::FetchEnv& env, const VideoPolicy& policy, int episodes,
                             std::uint64_t seed, std::optional<double> reset_rejection,

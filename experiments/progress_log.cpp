@@ -15,7 +15,7 @@
 #include <string_view>
 #include <system_error>
 
-#include "experiments/atomic_output_file.h"
+#include "io/atomic_file_writer.h"
 #include "sim/printable_text.h"
 
 namespace nsr::experiments {
@@ -230,7 +230,7 @@ ProgressLog::ProgressLog(const std::filesystem::path& path, std::int64_t resume_
       }
     }
   }
-  write_file_atomically(path, content);
+  io::write_file_atomically(path, content);
   descriptor_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (descriptor_ < 0)
     throw std::runtime_error(path.string() +
@@ -248,21 +248,26 @@ void ProgressLog::append(const rl::CycleReport& report, std::int64_t global_cycl
                                 " appended after cycle " + std::to_string(last_cycle_));
   }
   const std::string line = format_row(row_of(report, global_cycle)) + "\n";
-  // One write(2) per line (a row is far below the size the kernel writes in one piece); a
-  // short write goes on with the rest, a failed one cuts the file back to its old length.
+  // An append, not a whole-file rewrite through io::AtomicFileWriter: rewriting the file every
+  // cycle would cost O(rows) per row, O(rows^2) per run, for the same guarantee. One write(2)
+  // per line (a row is far below the size the kernel writes in one piece); a short write goes
+  // on with the rest. Then fsync: the row is on disk before append returns, so before any
+  // checkpoint of a later cycle is (a power loss cannot leave a checkpoint whose rows are lost).
+  // A failed write or fsync cuts the file back to its old length.
   std::size_t written = 0;
+  const auto fail = [&](const std::string& what, int error) {
+    if (::ftruncate(descriptor_, off_t(size_)) != 0) {
+      // Nothing more to do: readers drop a partial last line.
+    }
+    throw std::runtime_error(path_.string() + ": " + what + ": " + std::strerror(error));
+  };
   while (written < line.size()) {
     const ssize_t result = ::write(descriptor_, line.data() + written, line.size() - written);
     if (result < 0 && errno == EINTR) continue;
-    if (result <= 0) {
-      const int error = result < 0 ? errno : ENOSPC;
-      if (::ftruncate(descriptor_, off_t(size_)) != 0) {
-        // Nothing more to do: readers drop a partial last line.
-      }
-      throw std::runtime_error(path_.string() + ": cannot append a row: " + std::strerror(error));
-    }
+    if (result <= 0) fail("cannot append a row", result < 0 ? errno : ENOSPC);
     written += std::size_t(result);
   }
+  if (::fsync(descriptor_) != 0) fail("cannot sync a row to disk", errno);
   size_ += std::int64_t(line.size());
   ++rows_;
   last_cycle_ = global_cycle;

@@ -14,14 +14,17 @@
 //   time_total_s, time_env_s, time_update_s                      seconds, %.3f
 // Numbers are written locale-independently ('.' decimal point).
 //
-// Crash safety and resume: every append writes one whole line with one write(2), so a killed
-// run leaves complete lines (at worst a partial last line, without its newline, which readers
-// ignore). An append that fails (a full disk, a file-size limit) cuts the file back to its
-// length before the append, so it never leaves a partial row behind. A resumed run
-// opens the log with the number of cycles its checkpoint holds, n: the header and exactly the
-// rows with cycle < n are kept (later rows were written after that checkpoint and will be
-// written again), a partial last line is dropped, and the file is rewritten atomically
-// (temporary file + rename) before appending continues.
+// Crash safety and resume: every append writes one whole line with one write(2) and fsyncs
+// the file, so a killed run leaves complete lines (at worst a partial last line, without its
+// newline, which readers ignore) and every row append() returned from is on disk, also after a
+// power loss, before the checkpoint of any later cycle. (Appending, not rewriting the whole file
+// per row through io::AtomicFileWriter, which would cost O(rows) a row.) An append that fails (a
+// full disk, a file-size limit) cuts the file back to its length before the append, so it never
+// leaves a partial row behind. A resumed run opens the log with the number of cycles its
+// checkpoint holds, n: the header and exactly the rows with cycle < n are kept (later rows were
+// written after that checkpoint and will be written again), a partial last line is dropped, and
+// the file is rewritten through io::AtomicFileWriter (temporary file, fsync, rename, fsync of the
+// folder) before appending continues; a new run's header is written the same way.
 
 #include <cstdint>
 #include <filesystem>
@@ -81,9 +84,10 @@ class ProgressLog {
   ProgressLog& operator=(const ProgressLog&) = delete;
 
   // Writes one row for `report`, with `global_cycle` as the cycle column (see above), straight
-  // to the file. Throws std::invalid_argument when global_cycle is negative or not greater than
-  // the last row's, std::runtime_error "FILE: cannot append a row: <strerror>" when writing
-  // fails (the file is then cut back to what it was before).
+  // to the file, and fsyncs it. Throws std::invalid_argument when global_cycle is negative or
+  // not greater than the last row's, std::runtime_error "FILE: cannot append a row: <strerror>"
+  // ("FILE: cannot sync a row to disk: ...") when writing (syncing) fails (the file is then cut
+  // back to what it was before).
   void append(const rl::CycleReport& report, std::int64_t global_cycle);
 
   // The file.

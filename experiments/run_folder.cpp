@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "experiments/build_info.h"
+#include "io/atomic_file_writer.h"
 
 namespace nsr::experiments {
 
@@ -157,8 +158,8 @@ void RunFolder::create(const ExperimentConfig& config, const GitState& build,
            << "workers_per_process: " << config.workers << "\n"
            << "episodes_per_epoch: " << episodes_per_epoch
            << "  # cycles x rollouts per worker x workers x processes\n";
-  write_file_atomically(metadata_file(), metadata.str());
-  write_file_atomically(config_file(), to_yaml(config));
+  io::write_file_atomically(metadata_file(), metadata.str());
+  io::write_file_atomically(config_file(), to_yaml(config));
 }
 
 std::string RunFolder::recorded_simulator() const {
@@ -178,7 +179,7 @@ ExperimentConfig RunFolder::load_config() const {
 }
 
 void RunFolder::mark_finished(const std::string& summary) const {
-  write_file_atomically(finished_marker(), summary + "\n");
+  io::write_file_atomically(finished_marker(), summary + "\n");
 }
 
 }  // namespace nsr::experiments

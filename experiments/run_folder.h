@@ -14,7 +14,6 @@
 #include <filesystem>
 #include <string>
 
-#include "experiments/atomic_output_file.h"
 #include "experiments/experiment_config.h"
 
 namespace nsr::experiments {

@@ -14,6 +14,7 @@
 #include "experiments/progress_log.h"
 #include "experiments/tensorboard_writer.h"
 #include "experiments/video_cameras.h"
+#include "io/atomic_file_writer.h"
 #include "rl/checkpoint.h"
 #include "sim/fetch_env.h"
 #include "sim/simulator_fingerprint.h"
@@ -21,19 +22,21 @@
 namespace nsr::experiments {
 namespace {
 
-// Whether `name` is a temporary file's: "<file>.tmp" (a checkpoint's, a PNG's) or
-// "<file>.tmp-<pid>" (an atomic write's, experiments/atomic_output_file), also with the
-// ".partial" of a video encoder writing into an atomic write's file (render/video_encoder).
-bool is_temporary_file_name(std::string name) {
+// Whether `name` is a temporary file's: io::AtomicFileWriter's ".<stem>.tmp-<pid>-<n><ext>",
+// or one of the names that builds before it left: "<file>.tmp" (a checkpoint's, a PNG's),
+// "<file>.tmp-<pid>" (an atomic write's), also with the ".partial" of a video encoder.
+bool is_temporary_file_name(const std::string& name) {
+  if (io::AtomicFileWriter::is_temporary_name(name)) return true;
+  std::string_view legacy = name;
   constexpr std::string_view kPartial = ".partial";
-  if (name.size() > kPartial.size() && name.ends_with(kPartial))
-    name.resize(name.size() - kPartial.size());
-  const std::size_t at = name.rfind(".tmp");
-  if (at == std::string::npos || at == 0) return false;
-  const std::string rest = name.substr(at + 4);
+  if (legacy.size() > kPartial.size() && legacy.ends_with(kPartial))
+    legacy.remove_suffix(kPartial.size());
+  const std::size_t at = legacy.rfind(".tmp");
+  if (at == std::string_view::npos || at == 0) return false;
+  const std::string_view rest = legacy.substr(at + 4);
   if (rest.empty()) return true;
   return rest.size() > 1 && rest[0] == '-' &&
-         rest.find_first_not_of("0123456789", 1) == std::string::npos;
+         rest.find_first_not_of("0123456789", 1) == std::string_view::npos;
 }
 
 // Removes the temporary files that a killed process left in the run folder and its videos/

@@ -16,13 +16,12 @@ endforeach()
 # ---------------------------------------------------------------------------------------------
 # nsr_fuzz_parsers: the parsers of experiments/, experiments/cli/ and render/ that the harnesses
 # call, without the commands, the rendering and the video code (which the fuzz tree need not
-# build). nsr_rl and nsr_sim are linked whole.
+# build). nsr_io, nsr_rl and nsr_sim are linked whole.
 # ---------------------------------------------------------------------------------------------
 # The commit the build is made from (run_folder records it), as experiments/ generates it.
 set(NSR_FUZZ_BUILD_COMMIT_SOURCE "${PROJECT_BINARY_DIR}/experiments/generated/build_commit.cpp")
 set_source_files_properties("${NSR_FUZZ_BUILD_COMMIT_SOURCE}" PROPERTIES GENERATED TRUE)
 add_library(nsr_fuzz_parsers STATIC
-  "${PROJECT_SOURCE_DIR}/experiments/atomic_output_file.cpp"
   "${PROJECT_SOURCE_DIR}/experiments/experiment_config.cpp"
   "${PROJECT_SOURCE_DIR}/experiments/progress_log.cpp"
   "${PROJECT_SOURCE_DIR}/experiments/run_folder.cpp"
@@ -39,7 +38,7 @@ add_dependencies(nsr_fuzz_parsers nsr_build_commit)
 target_include_directories(nsr_fuzz_parsers PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_features(nsr_fuzz_parsers PUBLIC cxx_std_20)
 target_compile_definitions(nsr_fuzz_parsers PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
-target_link_libraries(nsr_fuzz_parsers PUBLIC nsr_rl nsr_sim yaml-cpp Eigen3::Eigen)
+target_link_libraries(nsr_fuzz_parsers PUBLIC nsr_io nsr_rl nsr_sim yaml-cpp Eigen3::Eigen)
 
 # ---------------------------------------------------------------------------------------------
 # The harnesses: build-fuzz/fuzz/<topic>_fuzzer, linked with libFuzzer's main

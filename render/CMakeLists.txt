@@ -39,6 +39,7 @@ if(NOT NSR_OSMESA_SONAME STREQUAL "")
   target_compile_definitions(nsr_render PRIVATE "NSR_OSMESA_SONAME=\"${NSR_OSMESA_SONAME}\"")
 endif()
 target_compile_features(nsr_render PUBLIC cxx_std_20)
+# nsr_io: PNGs and MP4s are written through its AtomicFileWriter (render/video_encoder.h takes one).
 target_link_libraries(nsr_render
-  PUBLIC Eigen3::Eigen nsr_goal_env
+  PUBLIC Eigen3::Eigen nsr_goal_env nsr_io
   PRIVATE PNG::PNG assimp::assimp ${CMAKE_DL_LIBS})

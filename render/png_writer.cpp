@@ -9,6 +9,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "io/atomic_file_writer.h"
+
 namespace nsr::render {
 
 void write_png(const Image& image, const std::string& path) {
@@ -24,26 +26,22 @@ void write_png(const Image& image, const std::string& path) {
   png.height = static_cast<png_uint_32>(image.height);
   png.format = PNG_FORMAT_RGB;
 
-  const std::string temporary = path + ".tmp";
+  // Into a temporary file beside `path`, renamed over it once complete (io/atomic_file_writer).
+  io::AtomicFileWriter file(path, "PNG");
   errno = 0;
-  const int ok = png_image_write_to_file(&png, temporary.c_str(), 0, image.rgb.data(),
-                                         image.width * 3, nullptr);
+  const int ok =
+      png_image_write_to_stdio(&png, file.file(), 0, image.rgb.data(), image.width * 3, nullptr);
   if (!ok) {
     // libpng says only "Write Error" when a write fails (a full disk): add the system's reason.
-    const int error = errno;
+    const int error = file.write_error() != 0 ? file.write_error() : errno;
     std::string message = png.message;
     if (error != 0 && message.find(std::strerror(error)) == std::string::npos)
       message += std::string(" (") + std::strerror(error) + ")";
     png_image_free(&png);
-    std::remove(temporary.c_str());
-    throw std::runtime_error("cannot write PNG '" + path + "': " + message);
+    throw std::runtime_error(file.error_message(message));
   }
   png_image_free(&png);
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(temporary.c_str());
-    throw std::runtime_error("cannot write PNG '" + path + "': rename failed: " + reason);
-  }
+  file.commit();
 }
 
 }  // namespace nsr::render

@@ -7,9 +7,11 @@
 
 namespace nsr::render {
 
-// Writes `image` to `path` as an 8-bit RGB PNG, through a temporary file next to it that is
-// renamed into place, so a failure leaves `path` untouched. Throws std::runtime_error naming the
-// file on failure, std::invalid_argument on an empty image or one whose buffer has the wrong size.
+// Writes `image` to `path` as an 8-bit RGB PNG through io::AtomicFileWriter (a temporary file
+// beside it, synced and renamed into place), so a failure leaves `path` untouched. Throws
+// std::runtime_error with one line naming the file and the reason ("cannot write PNG 'F': Write
+// Error (File too large)") on failure, std::invalid_argument on an empty image or one whose
+// buffer has the wrong size.
 void write_png(const Image& image, const std::string& path);
 
 }  // namespace nsr::render

@@ -19,6 +19,7 @@ extern "C" {
 #include <stdexcept>
 #include <string>
 
+#include "io/atomic_file_writer.h"
 #include "render/ffmpeg_library.h"
 
 namespace nsr::render {
@@ -107,33 +108,48 @@ struct VideoEncoder::State {
   }
 };
 
-VideoEncoder::VideoEncoder(const std::string& path, int width, int height, int fps)
-    : path_(path), temporary_path_(path + ".partial") {
+VideoEncoder::VideoEncoder(const std::string& path, int width, int height, int fps) : path_(path) {
+  check_settings(width, height, fps);
+  own_file_ = std::make_unique<io::AtomicFileWriter>(path);
+  file_ = own_file_.get();
+  open(width, height, fps);
+}
+
+VideoEncoder::VideoEncoder(io::AtomicFileWriter& file, int width, int height, int fps)
+    : file_(&file), path_(file.target_path().string()) {
+  check_settings(width, height, fps);
+  open(width, height, fps);
+}
+
+void VideoEncoder::check_settings(int width, int height, int fps) const {
   if (width <= 0 || height <= 0 || width % 2 != 0 || height % 2 != 0) {
-    throw std::runtime_error("VideoEncoder: '" + path + "': the size " + std::to_string(width) +
+    throw std::runtime_error("VideoEncoder: '" + path_ + "': the size " + std::to_string(width) +
                              "x" + std::to_string(height) +
                              " is not positive and even (yuv420p needs even sizes)");
   }
   if (fps <= 0) {
-    throw std::runtime_error("VideoEncoder: '" + path + "': fps " + std::to_string(fps) +
+    throw std::runtime_error("VideoEncoder: '" + path_ + "': fps " + std::to_string(fps) +
                              " is not positive");
   }
+}
+
+void VideoEncoder::open(int width, int height, int fps) {
   const FfmpegLibrary& ffmpeg = ffmpeg_library();  // loads FFmpeg on the first video
   // libx264 reports its settings and statistics at AV_LOG_INFO for every video: keep FFmpeg's
   // default level from printing them, but leave a level someone set on purpose alone.
   if (ffmpeg.av_log_get_level() == AV_LOG_INFO) ffmpeg.av_log_set_level(AV_LOG_WARNING);
-  const AVCodec* encoder = find_h264_encoder(path);
+  const AVCodec* encoder = find_h264_encoder(path_);
   encoder_name_ = encoder->name;
   auto state = std::make_unique<State>();
 
   int result = ffmpeg.avformat_alloc_output_context2(&state->format, nullptr, "mp4", nullptr);
   if (result < 0 || state->format == nullptr) {
-    throw error("VideoEncoder: cannot create an MP4 muxer for", path, result);
+    throw error("VideoEncoder: cannot create an MP4 muxer for", path_, result);
   }
   state->format->flags |= AVFMT_FLAG_BITEXACT;  // no library versions in the file
 
   state->codec.reset(ffmpeg.avcodec_alloc_context3(encoder));
-  if (!state->codec) throw error("VideoEncoder: cannot allocate an encoder for", path);
+  if (!state->codec) throw error("VideoEncoder: cannot allocate an encoder for", path_);
   AVCodecContext* codec = state->codec.get();
   codec->width = width;
   codec->height = height;
@@ -152,47 +168,48 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, int f
   }
   result = ffmpeg.avcodec_open2(codec, encoder, nullptr);
   if (result < 0) {
-    throw error("VideoEncoder: cannot open the " + encoder_name_ + " encoder for", path, result);
+    throw error("VideoEncoder: cannot open the " + encoder_name_ + " encoder for", path_, result);
   }
 
   state->stream = ffmpeg.avformat_new_stream(state->format, nullptr);
-  if (state->stream == nullptr) throw error("VideoEncoder: cannot add a video stream to", path);
+  if (state->stream == nullptr) throw error("VideoEncoder: cannot add a video stream to", path_);
   state->stream->time_base = codec->time_base;
   state->stream->avg_frame_rate = codec->framerate;
   state->stream->r_frame_rate = codec->framerate;
   result = ffmpeg.avcodec_parameters_from_context(state->stream->codecpar, codec);
-  if (result < 0) throw error("VideoEncoder: cannot set the stream parameters of", path, result);
+  if (result < 0) throw error("VideoEncoder: cannot set the stream parameters of", path_, result);
 
   state->frame.reset(ffmpeg.av_frame_alloc());
   state->packet.reset(ffmpeg.av_packet_alloc());
-  if (!state->frame || !state->packet) throw error("VideoEncoder: out of memory for", path);
+  if (!state->frame || !state->packet) throw error("VideoEncoder: out of memory for", path_);
   state->frame->format = AV_PIX_FMT_YUV420P;
   state->frame->width = width;
   state->frame->height = height;
   result = ffmpeg.av_frame_get_buffer(state->frame.get(), 0);
-  if (result < 0) throw error("VideoEncoder: cannot allocate a frame for", path, result);
+  if (result < 0) throw error("VideoEncoder: cannot allocate a frame for", path_, result);
 
   state->scaler.reset(ffmpeg.sws_getContext(
       width, height, AV_PIX_FMT_RGB24, width, height, AV_PIX_FMT_YUV420P,
       SWS_BILINEAR | SWS_BITEXACT | SWS_ACCURATE_RND, nullptr, nullptr, nullptr));
-  if (!state->scaler) throw error("VideoEncoder: cannot create the RGB24 to YUV420P scaler", path);
+  if (!state->scaler) throw error("VideoEncoder: cannot create the RGB24 to YUV420P scaler", path_);
 
-  result = ffmpeg.avio_open(&state->format->pb, temporary_path_.c_str(), AVIO_FLAG_WRITE);
-  if (result < 0) throw error("VideoEncoder: cannot open for writing", temporary_path_, result);
+  // FFmpeg opens the writer's temporary file by name and writes into it (io/atomic_file_writer.h).
+  const std::string temporary = file_->temporary_path().string();
+  result = ffmpeg.avio_open(&state->format->pb, temporary.c_str(), AVIO_FLAG_WRITE);
+  if (result < 0) throw error("VideoEncoder: cannot open for writing", path_, result);
   result = ffmpeg.avformat_write_header(state->format, nullptr);
-  if (result < 0) {
-    state.reset();
-    std::remove(temporary_path_.c_str());
-    throw error("VideoEncoder: cannot write the MP4 header of", temporary_path_, result);
-  }
+  if (result < 0) throw error("VideoEncoder: cannot write the MP4 header of", path_, result);
   state->header_written = true;
   state_ = std::move(state);
 }
 
-VideoEncoder::~VideoEncoder() {
-  if (state_) {
-    state_.reset();
-    std::remove(temporary_path_.c_str());
+VideoEncoder::~VideoEncoder() { abandon(); }
+
+void VideoEncoder::abandon() {
+  state_.reset();  // closes the file first ...
+  if (own_file_) {
+    file_ = nullptr;
+    own_file_.reset();  // ... then a writer of its own removes it (another's does when destroyed)
   }
 }
 
@@ -224,8 +241,7 @@ void VideoEncoder::add_frame(const Image& frame) {
     state_->encode(yuv, path_);
     ++frame_count_;
   } catch (...) {
-    state_.reset();
-    std::remove(temporary_path_.c_str());
+    abandon();
     throw;
   }
 }
@@ -238,17 +254,16 @@ void VideoEncoder::finish() {
     int result = ffmpeg.av_write_trailer(state_->format);
     if (result < 0) throw error("VideoEncoder: cannot write the MP4 trailer of", path_, result);
     result = ffmpeg.avio_closep(&state_->format->pb);
-    if (result < 0) throw error("VideoEncoder: cannot close", temporary_path_, result);
-  } catch (...) {
+    if (result < 0) throw error("VideoEncoder: cannot close", path_, result);
     state_.reset();
-    std::remove(temporary_path_.c_str());
+    if (own_file_) own_file_->commit();  // fsync, rename into place, fsync of the folder
+  } catch (...) {
+    abandon();
     throw;
   }
-  state_.reset();
-  if (std::rename(temporary_path_.c_str(), path_.c_str()) != 0) {
-    const int code = AVERROR(errno);
-    std::remove(temporary_path_.c_str());
-    throw error("VideoEncoder: cannot rename '" + temporary_path_ + "' to", path_, code);
+  if (own_file_) {
+    file_ = nullptr;
+    own_file_.reset();
   }
 }
 

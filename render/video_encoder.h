@@ -8,20 +8,31 @@
 
 #include "render/image.h"
 
+namespace nsr::io {
+class AtomicFileWriter;
+}  // namespace nsr::io
+
 namespace nsr::render {
 
 // Writes an MP4 (H.264, yuv420p, constant frame rate) one frame per add_frame() call. The video
-// goes to a temporary file beside `path` ("<path>.partial") that finish() renames to `path`, so a
-// failure or a missing finish() never leaves a broken file at `path`. Output is bit-exact: the
-// same frames give the same bytes (one encoder thread, no version strings or timestamps). The
-// encoder is libx264 when present, else the first H.264 encoder FFmpeg has. All errors are
-// std::runtime_error with a one-line message naming the file and, where any, FFmpeg's error.
+// goes into the temporary file of an io::AtomicFileWriter (FFmpeg opens it by name), which is
+// renamed over the video's name only once the video is complete, so a failure or a missing
+// finish() never leaves a broken file there. Output is bit-exact: the same frames give the same
+// bytes (one encoder thread, no version strings or timestamps). The encoder is libx264 when
+// present, else the first H.264 encoder FFmpeg has. All errors are std::runtime_error with a
+// one-line message naming the video (the writer's target, never its temporary file) and, where
+// any, FFmpeg's error.
 class VideoEncoder {
  public:
-  // Opens the temporary file and the encoder. width and height must be positive and even
-  // (yuv420p); fps must be positive. Throws std::runtime_error otherwise or if FFmpeg fails.
+  // Writes the video `path` through a writer of its own, which finish() commits. width and
+  // height must be positive and even (yuv420p); fps must be positive. Throws
+  // std::runtime_error otherwise or if the file or FFmpeg fails.
   VideoEncoder(const std::string& path, int width, int height, int fps = 25);
-  // Abandons an unfinished video: closes and removes the temporary file; never throws.
+  // Writes the video into `file`'s temporary file and names file.target_path() in its errors;
+  // finish() completes the video and leaves file.commit() to the caller (so that several
+  // videos can appear together). `file` must outlive the encoder.
+  VideoEncoder(io::AtomicFileWriter& file, int width, int height, int fps = 25);
+  // Abandons an unfinished video: closes the file, whose writer removes it; never throws.
   ~VideoEncoder();
 
   VideoEncoder(const VideoEncoder&) = delete;             // owns FFmpeg state: not copyable
@@ -31,8 +42,9 @@ class VideoEncoder {
   // width * height * 3 bytes. Throws std::runtime_error if not, after finish(), or on failure.
   void add_frame(const Image& frame);
 
-  // Flushes the encoder, writes the MP4 trailer and renames the temporary file to `path`.
-  // Throws std::runtime_error on failure (the temporary file is then removed) or if called twice.
+  // Flushes the encoder, writes the MP4 trailer and closes the file; with a writer of its own
+  // also commits it (the video is then in place). Throws std::runtime_error on failure (the
+  // video is then abandoned) or if called twice.
   void finish();
 
   // The number of frames added so far.
@@ -42,12 +54,20 @@ class VideoEncoder {
   std::string encoder_name() const;
 
  private:
-  struct State;                   // the FFmpeg contexts (kept out of this header)
-  std::unique_ptr<State> state_;  // null after finish()
-  std::string path_;              // the final file
-  std::string temporary_path_;    // where the video is written until finish()
-  int frame_count_ = 0;           // frames added so far
-  std::string encoder_name_;      // the encoder's FFmpeg name
+  // Checks the size and rate; throws std::runtime_error naming path_.
+  void check_settings(int width, int height, int fps) const;
+  // Opens the encoder and the file (file_'s temporary file) and writes the MP4 header.
+  void open(int width, int height, int fps);
+  // Drops the FFmpeg state (closing the file) and a writer of its own (removing the file).
+  void abandon();
+
+  struct State;                                     // the FFmpeg contexts (kept out of this header)
+  std::unique_ptr<State> state_;                    // null after finish()
+  std::unique_ptr<io::AtomicFileWriter> own_file_;  // the path constructor's writer
+  io::AtomicFileWriter* file_ = nullptr;            // where the video goes
+  std::string path_;                                // the video's name, for messages
+  int frame_count_ = 0;                             // frames added so far
+  std::string encoder_name_;                        // the encoder's FFmpeg name
 };
 
 // What probe_video() finds in a video file.

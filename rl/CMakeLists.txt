@@ -1,6 +1,6 @@
 # rl/: the learner. nsr_goal_env is the goal-environment interface (goal_env.h) that sim/
 # implements; nsr_rl is DDPG+HER and NSR built on it. Eigen only: nothing in rl/ includes Bullet
-# or OpenGL. Every rl/*.cpp belongs to nsr_rl (one class per header/source pair); the MPI ones
+# or OpenGL (checkpoints are written with nsr_io's writer, which needs only the C library). Every rl/*.cpp belongs to nsr_rl (one class per header/source pair); the MPI ones
 # (mpi_session, mpi_reducer) only when MPI is found (below).
 add_library(nsr_goal_env INTERFACE)
 target_include_directories(nsr_goal_env INTERFACE "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>")
@@ -14,7 +14,7 @@ set(NSR_RL_MPI_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/mpi_session.cpp"
 list(REMOVE_ITEM NSR_RL_SOURCES ${NSR_RL_MPI_SOURCES})
 add_library(nsr_rl STATIC ${NSR_RL_SOURCES})
 target_include_directories(nsr_rl PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>")
-target_link_libraries(nsr_rl PUBLIC nsr_goal_env Eigen3::Eigen Threads::Threads)
+target_link_libraries(nsr_rl PUBLIC nsr_goal_env Eigen3::Eigen Threads::Threads PRIVATE nsr_io)
 # Eigen's matrix products get their blocking buffers from the stack up to this size, so a
 # training update allocates nothing on the heap.
 target_compile_definitions(nsr_rl PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=1048576)

@@ -1,8 +1,5 @@
 #include "rl/checkpoint.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -18,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "io/atomic_file_writer.h"
 #include "rl/sample_weighting.h"
 
 namespace nsr::rl {
@@ -66,7 +64,7 @@ const char* overwrite_name(OverwritePolicy policy) {
 // ---------------------------------------------------------------------------------------------
 
 // An unbuffered output stream buffer that writes to a C file (buffered by stdio) and hashes and
-// counts every byte that passes.
+// counts every byte that passes. (A short write is the file's writer's to report.)
 class HashingFileBuffer final : public std::streambuf {
  public:
   // Writes to `file`; the hash continues from `hash`.
@@ -74,16 +72,12 @@ class HashingFileBuffer final : public std::streambuf {
   // The hash and the count of the bytes written so far.
   std::uint64_t hash() const { return hash_; }
   std::uint64_t bytes() const { return bytes_; }
-  // The errno of the first short write (0: none), kept because the stream's own error paths
-  // (and the state records' messages) may change errno before it is reported.
-  int write_error() const { return write_error_; }
 
  protected:
   // Writes n bytes; returns how many were written.
   std::streamsize xsputn(const char* data, std::streamsize n) override {
     if (n <= 0) return 0;
     const std::size_t written = std::fwrite(data, 1, std::size_t(n), file_);
-    if (written != std::size_t(n) && write_error_ == 0) write_error_ = errno ? errno : EIO;
     hash_ = fnv1a_64(std::string_view(data, written), hash_);
     bytes_ += written;
     return std::streamsize(written);
@@ -99,7 +93,6 @@ class HashingFileBuffer final : public std::streambuf {
   std::FILE* file_;          // not owned
   std::uint64_t hash_;       // FNV-1a so far
   std::uint64_t bytes_ = 0;  // written so far
-  int write_error_ = 0;      // errno of the first short write
 };
 
 // An input stream buffer over bytes in memory (not copied; they must outlive it).
@@ -113,30 +106,6 @@ class MemoryBuffer final : public std::streambuf {
   // Bytes not read yet.
   std::size_t remaining() const { return std::size_t(egptr() - gptr()); }
 };
-
-// The temporary file of a write: removed on destruction unless committed.
-struct TemporaryFile {
-  std::string path;           // where it is
-  std::FILE* file = nullptr;  // open while writing
-  bool created = false;       // this write created (or truncated) it
-  bool committed = false;     // renamed over the target
-
-  // Closes and removes the file unless it was committed.
-  ~TemporaryFile() {
-    if (file) std::fclose(file);
-    if (created && !committed) std::remove(path.c_str());
-  }
-};
-
-// Syncs the directory holding `path`, so that a rename into it survives a crash (best effort).
-void sync_parent_directory(const std::string& path) {
-  std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  if (parent.empty()) parent = ".";
-  const int descriptor = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY);
-  if (descriptor < 0) return;
-  ::fsync(descriptor);
-  ::close(descriptor);
-}
 
 // ---------------------------------------------------------------------------------------------
 // Fingerprints
@@ -267,15 +236,9 @@ std::uint64_t fnv1a_64(std::string_view bytes, std::uint64_t hash) {
 
 void write_checkpoint(const std::string& path, const Trainer& trainer, bool with_buffers) {
   const std::string fingerprint = resume_fingerprint(trainer);
-  TemporaryFile temporary{path + ".tmp"};
-  temporary.file = std::fopen(temporary.path.c_str(), "wb");
-  if (!temporary.file)
-    fail(path, "cannot create the temporary file '" + temporary.path + "': " + system_error_text());
-  temporary.created = true;
-  auto write_failed = [&](const char* what) {
-    fail(path, std::string("writing ") + what + " to '" + temporary.path +
-                   "' failed: " + system_error_text());
-  };
+  // The writer remembers a failed write (a full disk, a file-size limit) and commit() reports
+  // it, "cannot write checkpoint 'PATH': <strerror>", so the writes below need no checks.
+  io::AtomicFileWriter file(path, "checkpoint");
 
   // Header; the payload size is patched in once the payload is written.
   std::string header(kCheckpointMagic);
@@ -284,46 +247,30 @@ void write_checkpoint(const std::string& path, const Trainer& trainer, bool with
   header += fingerprint;
   const long payload_size_offset = long(header.size());
   append_little_endian(header, 0, 8);
-  if (std::fwrite(header.data(), 1, header.size(), temporary.file) != header.size())
-    write_failed("the header");
+  std::fwrite(header.data(), 1, header.size(), file.file());
 
   // Payload, hashed on its way (after the fingerprint), then the checksum.
-  // A short write (a full disk, a file-size limit) makes the state records throw their own
-  // messages, which name no file: report it as this checkpoint's, with the write's errno.
-  HashingFileBuffer payload(temporary.file, fnv1a_64(fingerprint));
+  // A short write makes the state records throw their own messages, which name no file:
+  // commit() reports it as this checkpoint's, with the write's errno.
+  HashingFileBuffer payload(file.file(), fnv1a_64(fingerprint));
   std::ostream payload_stream(&payload);
   try {
     trainer.save(payload_stream, with_buffers);
   } catch (const std::exception&) {
-    if (payload.write_error() == 0) throw;
-    payload_stream.setstate(std::ios::badbit);
+    if (file.write_error() == 0) throw;
   }
-  if (!payload_stream || payload.write_error() != 0) {
-    errno = payload.write_error() ? payload.write_error() : EIO;
-    write_failed("the state");
-  }
+  if (!payload_stream && file.write_error() == 0) fail(path, "writing the state failed");
   std::string trailer;
   append_little_endian(trailer, payload.hash(), 8);
-  if (std::fwrite(trailer.data(), 1, trailer.size(), temporary.file) != trailer.size())
-    write_failed("the checksum");
+  std::fwrite(trailer.data(), 1, trailer.size(), file.file());
   std::string payload_size;
   append_little_endian(payload_size, payload.bytes(), 8);
-  if (std::fseek(temporary.file, payload_size_offset, SEEK_SET) != 0 ||
-      std::fwrite(payload_size.data(), 1, payload_size.size(), temporary.file) !=
-          payload_size.size())
-    write_failed("the payload size");
+  if (std::fseek(file.file(), payload_size_offset, SEEK_SET) != 0 && file.write_error() == 0)
+    fail(path, "cannot seek back to the payload size: " + system_error_text());
+  std::fwrite(payload_size.data(), 1, payload_size.size(), file.file());
 
-  // Onto the disk, then into place.
-  if (std::fflush(temporary.file) != 0 || ::fsync(::fileno(temporary.file)) != 0)
-    write_failed("the data");
-  const int closed = std::fclose(temporary.file);
-  temporary.file = nullptr;
-  if (closed != 0) write_failed("the data");
-  std::error_code error;
-  std::filesystem::rename(temporary.path, path, error);
-  if (error) fail(path, "cannot rename '" + temporary.path + "' over it: " + error.message());
-  temporary.committed = true;
-  sync_parent_directory(path);
+  // Onto the disk, then into place (io/atomic_file_writer.h).
+  file.commit();
 }
 
 // ---------------------------------------------------------------------------------------------

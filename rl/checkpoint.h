@@ -9,8 +9,9 @@
 //   fingerprint size, text       uint64, then the bytes of resume_fingerprint()
 //   payload size, payload        uint64, then the bytes of Trainer::save
 //   checksum                     uint64, FNV-1a 64 over the fingerprint text and the payload
-// A checkpoint is written to `path + ".tmp"`, synced, then renamed over `path`, so a failed
-// write never leaves a half-written file at `path` nor clobbers the one that was there.
+// A checkpoint is written through io::AtomicFileWriter (a temporary file beside `path`, synced,
+// renamed over `path`, the folder synced), so a failed write never leaves a half-written file at
+// `path` nor clobbers the one that was there.
 
 #include <cstdint>
 #include <string>
@@ -55,10 +56,11 @@ std::string resume_fingerprint(const Trainer& trainer);
 // 64-bit FNV-1a of `bytes`, continuing from `hash` (the offset basis by default).
 std::uint64_t fnv1a_64(std::string_view bytes, std::uint64_t hash = 0xcbf29ce484222325ull);
 
-// Writes the trainer's state (with the replay buffers if `with_buffers`) to `path`, atomically:
-// into `path + ".tmp"`, synced to disk, then renamed over `path`. Throws std::runtime_error
-// naming the file when it cannot be written; `path` is then untouched and the temporary file
-// removed.
+// Writes the trainer's state (with the replay buffers if `with_buffers`) to `path`, atomically
+// (io::AtomicFileWriter: a temporary file beside it, synced, renamed over `path`). Throws
+// std::runtime_error with one line naming the file and the reason ("cannot write checkpoint
+// 'PATH': File too large") when it cannot be written; `path` is then untouched and the
+// temporary file removed.
 void write_checkpoint(const std::string& path, const Trainer& trainer, bool with_buffers);
 
 // Restores the trainer's state from `path`. Throws std::runtime_error with a one-line message

@@ -29,6 +29,7 @@
 #include "experiments/cli/arguments.h"
 #include "experiments/run_results.h"
 #include "experiments/statistics.h"
+#include "io/atomic_file_writer.h"
 #include "sim/data_directory.h"
 
 extern char** environ;
@@ -196,75 +197,24 @@ std::string csv_number(double value) {
 // Staged outputs
 // ---------------------------------------------------------------------------------------------
 
-// A file produced under a temporary name next to its target (same extension, so that tools
-// can infer the format) and renamed over the target by commit(); removed unless committed.
-class StagedOutput {
- public:
-  // Stages `target`; throws std::runtime_error naming it when it is a directory or its
-  // directory does not exist.
-  explicit StagedOutput(fs::path target) : target_(std::move(target)) {
-    std::error_code ec;
-    if (fs::is_directory(target_, ec)) {
-      throw std::runtime_error("cannot write '" + target_.string() + "': it is a directory");
-    }
-    const fs::path directory = target_.parent_path().empty() ? "." : target_.parent_path();
-    if (!fs::is_directory(directory, ec)) {
-      throw std::runtime_error("cannot write '" + target_.string() + "': no directory '" +
-                               directory.string() + "'");
-    }
-    temporary_ =
-        target_.parent_path() / ("." + target_.stem().string() + ".tmp-" +
-                                 std::to_string(::getpid()) + target_.extension().string());
+// Throws std::runtime_error naming the target unless `writer` (plot.py, writing by name)
+// wrote something into the temporary file of `output`.
+void require_written(const io::AtomicFileWriter& output, const std::string& writer) {
+  std::error_code ec;
+  const fs::path& temporary = output.temporary_path();
+  if (!fs::is_regular_file(temporary, ec) || fs::file_size(temporary, ec) == 0 || ec) {
+    throw std::runtime_error(writer + " did not write '" + output.target_path().string() + "'");
   }
-  ~StagedOutput() {
-    if (committed_) return;
-    std::error_code ec;
-    fs::remove(temporary_, ec);  // best effort; nothing to report from a destructor
-  }
-  StagedOutput(const StagedOutput&) = delete;
-  StagedOutput& operator=(const StagedOutput&) = delete;
+}
 
-  // The final path and the path to write now.
-  const fs::path& target() const { return target_; }
-  const fs::path& temporary() const { return temporary_; }
-
-  // Writes `text` to the temporary file; throws std::runtime_error naming the target.
-  void write(const std::string& text) const {
-    std::ofstream file(temporary_, std::ios::binary | std::ios::trunc);
-    file << text;
-    file.close();
-    if (!file) throw std::runtime_error("cannot write '" + target_.string() + "'");
-  }
-
-  // Throws std::runtime_error naming the target unless the temporary file exists and is
-  // non-empty (what a tool was asked to write there).
-  void require_written(const std::string& writer) const {
-    std::error_code ec;
-    if (!fs::is_regular_file(temporary_, ec) || fs::file_size(temporary_, ec) == 0 || ec) {
-      throw std::runtime_error(writer + " did not write '" + target_.string() + "'");
-    }
-  }
-
-  // Renames the temporary file over the target; throws std::runtime_error naming the target.
-  void commit() {
-    std::error_code ec;
-    fs::rename(temporary_, target_, ec);
-    if (ec) throw std::runtime_error("cannot write '" + target_.string() + "': " + ec.message());
-    committed_ = true;
-  }
-
- private:
-  fs::path target_;         // the file to produce
-  fs::path temporary_;      // where it is written until commit()
-  bool committed_ = false;  // true once renamed
-};
-
-// The four outputs of one `nsr plot`.
+// The four outputs of one `nsr plot`, each written under a temporary name beside it (with its
+// extension, so that plot.py's matplotlib picks the figure's format from the name) and renamed
+// into place together at the end (io/atomic_file_writer.h).
 struct PlotOutputs {
-  std::unique_ptr<StagedOutput> figure;       // <stem>.<ext>
-  std::unique_ptr<StagedOutput> time_figure;  // <stem>_time.<ext>
-  std::unique_ptr<StagedOutput> curves_csv;   // <stem>.csv
-  std::unique_ptr<StagedOutput> time_csv;     // <stem>_time.csv
+  std::unique_ptr<io::AtomicFileWriter> figure;       // <stem>.<ext>
+  std::unique_ptr<io::AtomicFileWriter> time_figure;  // <stem>_time.<ext>
+  std::unique_ptr<io::AtomicFileWriter> curves_csv;   // <stem>.csv
+  std::unique_ptr<io::AtomicFileWriter> time_csv;     // <stem>_time.csv
 };
 
 // The outputs next to `figure`.
@@ -272,10 +222,10 @@ PlotOutputs stage_outputs(const fs::path& figure) {
   const fs::path stem = figure.parent_path() / figure.stem();
   const std::string extension = figure.extension().string();
   PlotOutputs outputs;
-  outputs.figure = std::make_unique<StagedOutput>(figure);
-  outputs.time_figure = std::make_unique<StagedOutput>(stem.string() + "_time" + extension);
-  outputs.curves_csv = std::make_unique<StagedOutput>(stem.string() + ".csv");
-  outputs.time_csv = std::make_unique<StagedOutput>(stem.string() + "_time.csv");
+  outputs.figure = std::make_unique<io::AtomicFileWriter>(figure);
+  outputs.time_figure = std::make_unique<io::AtomicFileWriter>(stem.string() + "_time" + extension);
+  outputs.curves_csv = std::make_unique<io::AtomicFileWriter>(stem.string() + ".csv");
+  outputs.time_csv = std::make_unique<io::AtomicFileWriter>(stem.string() + "_time.csv");
   return outputs;
 }
 
@@ -453,8 +403,11 @@ int run_plot_command(const PlotArguments& args, std::ostream& out, std::ostream&
 
   // Everything under temporary names first; the figures from plot.py.
   PlotOutputs outputs = stage_outputs(settings.figure);
-  outputs.curves_csv->write(curves_text);
-  outputs.time_csv->write(times_text);
+  // The tables into their temporary files, flushed there for plot.py to read.
+  outputs.curves_csv->stream() << curves_text;
+  outputs.curves_csv->flush();
+  outputs.time_csv->stream() << times_text;
+  outputs.time_csv->flush();
   const fs::path script = plot_script();
   std::error_code ec;
   if (!fs::is_regular_file(script, ec)) {
@@ -465,13 +418,13 @@ int run_plot_command(const PlotArguments& args, std::ostream& out, std::ostream&
       python,
       script.string(),
       "--curves",
-      outputs.curves_csv->temporary().string(),
+      outputs.curves_csv->temporary_path().string(),
       "--times",
-      outputs.time_csv->temporary().string(),
+      outputs.time_csv->temporary_path().string(),
       "--out",
-      outputs.figure->temporary().string(),
+      outputs.figure->temporary_path().string(),
       "--time-out",
-      outputs.time_figure->temporary().string(),
+      outputs.time_figure->temporary_path().string(),
       "--x",
       settings.axis_name,
       "--stat",
@@ -485,12 +438,12 @@ int run_plot_command(const PlotArguments& args, std::ostream& out, std::ostream&
                              std::to_string(plot.exit_code) +
                              (reason.empty() ? std::string() : ": " + reason));
   }
-  outputs.figure->require_written("experiments/plot.py");
-  outputs.time_figure->require_written("experiments/plot.py");
+  require_written(*outputs.figure, "experiments/plot.py");
+  require_written(*outputs.time_figure, "experiments/plot.py");
 
   // All done: into place.
-  for (StagedOutput* output : {outputs.figure.get(), outputs.time_figure.get(),
-                               outputs.curves_csv.get(), outputs.time_csv.get()}) {
+  for (io::AtomicFileWriter* output : {outputs.figure.get(), outputs.time_figure.get(),
+                                       outputs.curves_csv.get(), outputs.time_csv.get()}) {
     output->commit();
   }
 
@@ -501,9 +454,9 @@ int run_plot_command(const PlotArguments& args, std::ostream& out, std::ostream&
     out << group.first << " " << group.second << ": " << counts.first << " runs, " << counts.second
         << " points\n";
   }
-  for (const StagedOutput* output : {outputs.figure.get(), outputs.time_figure.get(),
-                                     outputs.curves_csv.get(), outputs.time_csv.get()}) {
-    out << "wrote " << output->target().string() << '\n';
+  for (const io::AtomicFileWriter* output : {outputs.figure.get(), outputs.time_figure.get(),
+                                             outputs.curves_csv.get(), outputs.time_csv.get()}) {
+    out << "wrote " << output->target_path().string() << '\n';
   }
   return 0;
 }

@@ -18,9 +18,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "experiments/atomic_output_file.h"
 #include "experiments/cli/action_file.h"
 #include "experiments/cli/arguments.h"
+#include "io/atomic_file_writer.h"
 #include "rl/goal_env.h"
 #include "sim/fetch_env.h"
 #include "sim/fetch_task.h"
@@ -268,9 +268,9 @@ int run_rollout_command(const RolloutArguments& args, std::ostream& out, std::os
   const PolicyKind kind = policy_kind(args);
   const sim::ResetOverrides overrides = reset_overrides(args, config);
   Controller controller = make_controller(kind, args, config);
-  std::unique_ptr<experiments::AtomicOutputFile> csv;
+  std::unique_ptr<io::AtomicFileWriter> csv;
   if (args.out) {
-    csv = std::make_unique<experiments::AtomicOutputFile>(*args.out);
+    csv = std::make_unique<io::AtomicFileWriter>(*args.out);
     csv->stream() << kRolloutCsvHeader << '\n';
   }
 

@@ -11,6 +11,7 @@
 #include "experiments/experiment_config.h"
 #include "experiments/run_folder.h"
 #include "experiments/training_run.h"
+#include "io/atomic_file_writer.h"
 
 #ifdef NSR_HAVE_MPI
 #include "rl/mpi_reducer.h"
@@ -128,7 +129,7 @@ int run_train_command(const TrainArguments& args, std::ostream& out, std::ostrea
   experiments::TrainingRun run(config, *folder, args.resume.has_value(), reducer.get());
   // A resumed run's overrides (e.g. more epochs) become part of its config.
   if (args.resume && rank0 && !args.positional.empty())
-    experiments::write_file_atomically(folder->config_file(), experiments::to_yaml(config));
+    io::write_file_atomically(folder->config_file(), experiments::to_yaml(config));
   const bool show = rank0 && !args.quiet;
   if (show) out << run.banner() << '\n' << std::flush;
 

@@ -294,7 +294,8 @@ TEST_F(KillResumeTest, SweepKilledAtRandomMomentsFinishesWithTheUninterruptedRun
                     runs / "small" / ("seed" + std::to_string(seed)));
 }
 
-// A write killed half-way leaves its temporary file ("<file>.tmp-<pid>" of an atomic write,
+// A write killed half-way leaves its temporary file (io::AtomicFileWriter's
+// ".<stem>.tmp-<pid>-<n><ext>"; before it, "<file>.tmp-<pid>" of an atomic write,
 // "checkpoint.ckpt.tmp", a video encoder's ".partial" of an atomic write's file); a resume
 // removes them, in the run folder and in videos/, and nothing else.
 TEST_F(KillResumeTest, ResumeRemovesTheTemporaryFilesOfKilledWrites) {
@@ -305,10 +306,14 @@ TEST_F(KillResumeTest, ResumeRemovesTheTemporaryFilesOfKilledWrites) {
       0);
   const fs::path folder = runs / "small" / "seed0";
   fs::create_directories(folder / "videos");
-  const std::vector<std::string> stale{"progress.csv.tmp-4242", "checkpoint.ckpt.tmp",
-                                       "config.yaml.tmp-17", "videos/rl-video-episode-8.mp4.tmp-99",
-                                       "videos/rl-video-episode-8.mp4.tmp-99.partial"};
-  const std::vector<std::string> kept{"notes.tmpl", "videos/my.tmp-video.mp4", "my.tmp-x"};
+  const std::vector<std::string> stale{
+      ".progress.tmp-4242-0.csv", ".checkpoint.tmp-4242-3.ckpt", ".config.tmp-17-1.yaml",
+      ".finished.tmp-17-2", "videos/.rl-video-episode-8.tmp-99-5.mp4",
+      // the names of builds before io::AtomicFileWriter
+      "progress.csv.tmp-4242", "checkpoint.ckpt.tmp", "config.yaml.tmp-17",
+      "videos/rl-video-episode-8.mp4.tmp-99", "videos/rl-video-episode-8.mp4.tmp-99.partial"};
+  const std::vector<std::string> kept{"notes.tmpl", "videos/my.tmp-video.mp4", "my.tmp-x",
+                                      ".my.tmp-1.csv"};
   for (const std::string& file : stale) std::ofstream(folder / file) << "torn";
   for (const std::string& file : kept) std::ofstream(folder / file) << "mine";
   const ChildExit resumed =

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "io/atomic_file_writer.h"
+
 namespace nsr::render {
 namespace {
 
@@ -78,7 +80,9 @@ std::vector<char> read_bytes(const std::string& path) {
 TEST_F(VideoEncoderTest, TwoEpisodesDecodeTo102FramesAt25FpsAnd640x480) {
   const std::string path = file("episodes.mp4");
   write_episodes(path, 2);
-  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder_),
+                          std::filesystem::directory_iterator()),
+            1);  // the video only, no temporary file
   const VideoInfo info = probe_video(path);
   EXPECT_EQ(info.frame_count, 2 * kFramesPerEpisode);
   EXPECT_DOUBLE_EQ(info.fps, 25.0);
@@ -150,9 +154,41 @@ TEST_F(VideoEncoderTest, UnfinishedVideoLeavesNothing) {
   {
     VideoEncoder encoder(path, kWidth, kHeight);
     for (int step = 0; step < 5; ++step) encoder.add_frame(gradient_frame(step));
-    EXPECT_TRUE(std::filesystem::exists(path + ".partial"));
+    EXPECT_FALSE(std::filesystem::exists(path));  // only its temporary file so far
+    EXPECT_FALSE(std::filesystem::is_empty(folder_));
   }
   EXPECT_TRUE(std::filesystem::is_empty(folder_));
+}
+
+TEST_F(VideoEncoderTest, WithTheCallersWriterTheVideoAppearsAtCommit) {
+  const std::string path = file("committed.mp4");
+  io::AtomicFileWriter video(path);
+  {
+    VideoEncoder encoder(video, kWidth, kHeight);
+    for (int step = 0; step < 5; ++step) encoder.add_frame(gradient_frame(step));
+    encoder.finish();
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));  // finished, not committed yet
+  EXPECT_EQ(probe_video(video.temporary_path().string()).frame_count, 5);
+  video.commit();
+  EXPECT_EQ(probe_video(path).frame_count, 5);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder_),
+                          std::filesystem::directory_iterator()),
+            1);
+}
+
+TEST_F(VideoEncoderTest, ErrorsNameTheVideoNotTheTemporaryFile) {
+  const std::string path = file("named.mp4");
+  io::AtomicFileWriter video(path);
+  VideoEncoder encoder(video, kWidth, kHeight);
+  try {
+    encoder.add_frame(gradient_frame(0, 320, 240));
+    FAIL() << "no error for a 320x240 frame";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'" + path + "'"));
+    EXPECT_EQ(std::string(e.what()).find(video.temporary_path().filename().string()),
+              std::string::npos);
+  }
 }
 
 TEST_F(VideoEncoderTest, FinishTwiceIsAnError) {

@@ -10,6 +10,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -453,18 +455,43 @@ TEST_F(CheckpointTest, NoTemporaryFileIsLeftAndAnOverwriteReplacesTheFile) {
   const std::string path = file("run.ckpt");
   write_checkpoint(path, trainer, true);
   EXPECT_TRUE(fs::is_regular_file(path));
-  EXPECT_FALSE(fs::exists(path + ".tmp"));
   EXPECT_EQ(read_bytes(path).substr(0, kCheckpointMagic.size()), kCheckpointMagic);
 
   trainer.run_cycle();
   write_checkpoint(path, trainer, true);
-  EXPECT_FALSE(fs::exists(path + ".tmp"));
   Trainer reader(settings, point_envs());
   read_checkpoint(path, reader);
   expect_identical(capture(trainer), capture(reader));
   // Only the checkpoint is in the folder.
   EXPECT_EQ(std::distance(fs::directory_iterator(directory_), fs::directory_iterator()), 1);
 }
+
+// A file-size limit for this process while it lives (SIGXFSZ ignored, so that a write past it
+// fails with EFBIG as a full disk fails with ENOSPC); the old limit and handler afterwards.
+class FileSizeLimit {
+ public:
+  // Limits files to `bytes`.
+  explicit FileSizeLimit(rlim_t bytes) {
+    ::getrlimit(RLIMIT_FSIZE, &old_limit_);
+    old_handler_ = ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{bytes, old_limit_.rlim_max};
+    applied_ = ::setrlimit(RLIMIT_FSIZE, &limit) == 0;
+  }
+  // Restores the old limit and handler.
+  ~FileSizeLimit() {
+    ::setrlimit(RLIMIT_FSIZE, &old_limit_);
+    ::signal(SIGXFSZ, old_handler_);
+  }
+  FileSizeLimit(const FileSizeLimit&) = delete;
+  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
+  // Whether the limit is in force.
+  bool applied() const { return applied_; }
+
+ private:
+  rlimit old_limit_{};                  // the limit before
+  sighandler_t old_handler_ = nullptr;  // SIGXFSZ's handler before
+  bool applied_ = false;                // setrlimit succeeded
+};
 
 TEST_F(CheckpointTest, AFailedWriteLosesNothingAlreadyWritten) {
   const TrainerSettings settings = small_settings();
@@ -475,28 +502,33 @@ TEST_F(CheckpointTest, AFailedWriteLosesNothingAlreadyWritten) {
   const std::string first = read_bytes(path);
   const TrainerState first_state = capture(trainer);
 
-  // The temporary file cannot be created (a folder holds its name): the write of the newer
-  // state fails, and the older checkpoint is still there, byte for byte, and still loads.
+  // The newer state does not fit under a file-size limit (in the middle of the replay buffer's
+  // record): the write fails with one line naming the checkpoint and the reason, and the older
+  // checkpoint is still there, byte for byte, and still loads; no temporary file is left.
   trainer.run_cycle();
-  fs::create_directories(path + ".tmp");
-  try {
-    write_checkpoint(path, trainer, true);
-    ADD_FAILURE() << "write_checkpoint did not throw";
-  } catch (const std::runtime_error& error) {
-    EXPECT_THAT(error.what(), HasSubstr(path));
-    EXPECT_THAT(error.what(), HasSubstr("cannot create the temporary file"));
+  {
+    FileSizeLimit limit(first.size() / 2);
+    ASSERT_TRUE(limit.applied());
+    try {
+      write_checkpoint(path, trainer, true);
+      ADD_FAILURE() << "write_checkpoint did not throw";
+    } catch (const std::runtime_error& error) {
+      EXPECT_EQ(std::string(error.what()),
+                "cannot write checkpoint '" + path + "': File too large");
+    }
   }
   EXPECT_EQ(read_bytes(path), first);
-  EXPECT_TRUE(fs::is_directory(path + ".tmp"));  // not the writer's to remove
+  EXPECT_EQ(std::distance(fs::directory_iterator(directory_), fs::directory_iterator()), 1);
   Trainer reader(settings, point_envs());
   read_checkpoint(path, reader);
   expect_identical(first_state, capture(reader));
 
-  // A stale temporary file of an interrupted write is simply replaced.
-  fs::remove(path + ".tmp");
-  write_bytes(path + ".tmp", "half a checkpoint");
+  // A killed write's temporary file (another process's name) is no obstacle; it is left for
+  // the resume to remove (experiments/training_run.cpp).
+  const std::string stale = file(".run.tmp-999999-0.ckpt");
+  write_bytes(stale, "half a checkpoint");
   write_checkpoint(path, trainer, true);
-  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  EXPECT_EQ(read_bytes(stale), "half a checkpoint");
   read_checkpoint(path, reader);
   expect_identical(capture(trainer), capture(reader));
 }
@@ -511,11 +543,12 @@ TEST_F(CheckpointTest, WritingIntoAMissingFolderOrUnderAFileThrows) {
       ADD_FAILURE() << "write_checkpoint did not throw";
     } catch (const std::runtime_error& error) {
       EXPECT_THAT(error.what(), HasSubstr(path));
+      EXPECT_THAT(error.what(), HasSubstr("cannot create a temporary file in"));
     }
     EXPECT_FALSE(fs::exists(path));
-    EXPECT_FALSE(fs::exists(path + ".tmp"));
   }
   EXPECT_EQ(read_bytes(file("plain_file")), "a file, not a folder");
+  EXPECT_EQ(std::distance(fs::directory_iterator(directory_), fs::directory_iterator()), 1);
 }
 
 TEST(CheckpointFingerprintTest, NamesWhatMustMatch) {
