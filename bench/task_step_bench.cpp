@@ -1,13 +1,14 @@
 // Speed of the four Fetch tasks through the goal-environment interface (sim/fetch_env): env
 // steps per second under uniform random actions with a reset every 50 steps (reset time
-// included), one env on one thread, as MuJoCo's are measured by `fetch_mj bench` (MuJoCo 2.2.2
-// in C++, one core). With sim/vector_env, also FetchPush with 2 envs on 1 and 2 threads.
+// included), one env on one thread, as MuJoCo's are measured by the `fetch_mj bench` harness
+// (MuJoCo 2.2.2 in C++, one core; bench/compare_with_mujoco.sh). With sim/vector_env, also
+// FetchPush with 2 envs on 1 and 2 threads.
 //
 //   ./build/bench/task_step_bench            (or --benchmark_filter=TaskStep)
 //
 // The ratio to MuJoCo (x_mujoco) is reported only against MuJoCo's speed measured on the same
 // machine, given as NSR_MUJOCO_STEPS_PER_S="FetchReach=2100,FetchPush=1650,..." (env steps/s);
-// bench/compare_with_mujoco.sh measures it with fetch_mj and runs this benchmark beside it.
+// bench/compare_with_mujoco.sh measures it with that harness and runs this benchmark beside it.
 
 #include <benchmark/benchmark.h>
 
@@ -20,11 +21,7 @@
 #include <string>
 
 #include "sim/fetch_env.h"
-
-#if __has_include("sim/vector_env.h")
 #include "sim/vector_env.h"
-#define NSR_HAVE_VECTOR_ENV 1
-#endif
 
 namespace {
 
@@ -75,7 +72,7 @@ Eigen::Vector4d random_action(std::mt19937_64& rng) {
 }
 
 // One env step of `id`; every 50th iteration also resets. Rates are per wall-clock second, as
-// fetch_mj measures MuJoCo's (so measure on a quiet machine).
+// the harness measures MuJoCo's (so measure on a quiet machine).
 // `exact`: MuJoCo's exact arm model (the default), else the approximation.
 void BM_TaskStep(benchmark::State& state, const std::string& id, bool exact) {
   nsr::sim::FetchTaskConfig config = nsr::sim::FetchTaskConfig::from_id(id);
@@ -131,7 +128,6 @@ BENCHMARK_CAPTURE(BM_TaskStep, FetchSlide_approximate, std::string("FetchSlide")
     ->MinTime(3.0)
     ->UseRealTime();
 
-#ifdef NSR_HAVE_VECTOR_ENV
 // FetchPush, 2 envs stepped together on state.range(0) threads; one iteration steps both, a
 // reset of both every 50 iterations. Counts env steps of all envs per wall-clock second.
 void BM_VectorPush2Envs(benchmark::State& state) {
@@ -160,7 +156,6 @@ BENCHMARK(BM_VectorPush2Envs)
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(3.0)
     ->UseRealTime();
-#endif
 
 }  // namespace
 
