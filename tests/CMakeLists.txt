@@ -134,7 +134,7 @@ endfunction()
 # ---------------------------------------------------------------------------------------------
 # Suites
 # ---------------------------------------------------------------------------------------------
-foreach(suite IN ITEMS sim rl experiments render fuzz install)
+foreach(suite IN ITEMS io sim rl experiments render fuzz install)
   add_subdirectory(${suite})
 endforeach()
 
