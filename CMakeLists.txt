@@ -120,6 +120,7 @@ find_package(Threads REQUIRED)
 # ---------------------------------------------------------------------------------------------
 # Libraries and programs, one library per code folder
 # ---------------------------------------------------------------------------------------------
+add_subdirectory(io)
 add_subdirectory(rl)
 add_subdirectory(sim)
 # NSR_RENDER_LIBRARY: render/'s library where it is built, for the libraries that link it.

@@ -1,11 +1,11 @@
 # `cmake --install build --prefix P`: the nsr program, the libraries with their public headers,
 # the data and a CMake package, laid out as
 #   P/bin/nsr
-#   P/lib/libnsr_{rl,sim,render,experiments}.a
-#   P/include/nsr_bullet/{rl,sim,render,experiments}/*.h   (#include "sim/fetch_env.h")
+#   P/lib/libnsr_{io,rl,sim,render,experiments}.a
+#   P/include/nsr_bullet/{io,rl,sim,render,experiments}/*.h   (#include "sim/fetch_env.h")
 #   P/share/nsr-bullet/{robots,meshes}/, experiments/{plot.py,quickstart.yaml,paper/}
-#   P/lib/cmake/nsr_bullet/   find_package(nsr_bullet): nsr_bullet::goal_env, ::rl, ::sim,
-#                             ::render, ::experiments
+#   P/lib/cmake/nsr_bullet/   find_package(nsr_bullet): nsr_bullet::io, ::goal_env, ::rl,
+#                             ::sim, ::render, ::experiments
 #   P/lib/python3/dist-packages/nsr_bullet/   the Python package (NSR_BUILD_PYTHON)
 # Without rendering (NSR_WITH_RENDER=OFF) there is no libnsr_render.a and no ::render, and of
 # render/'s headers only camera.h (the camera names and geometry that nsr_experiments has then,
@@ -24,7 +24,7 @@ set(NSR_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE
 # ---------------------------------------------------------------------------------------------
 # The libraries, as the package's namespaced targets
 # ---------------------------------------------------------------------------------------------
-set(NSR_INSTALLED_LIBRARIES nsr_goal_env nsr_rl nsr_sim ${NSR_RENDER_LIBRARY} nsr_experiments)
+set(NSR_INSTALLED_LIBRARIES nsr_io nsr_goal_env nsr_rl nsr_sim ${NSR_RENDER_LIBRARY} nsr_experiments)
 foreach(target IN LISTS NSR_INSTALLED_LIBRARIES)
   string(REPLACE "nsr_" "" export_name "${target}")
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
@@ -41,10 +41,10 @@ install(TARGETS nsr RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 # The public headers: every header of the libraries' folders (not the command line's, tests'
 # or bindings').
 if(NSR_WITH_RENDER)
-  set(NSR_HEADER_FOLDERS rl sim render experiments)
+  set(NSR_HEADER_FOLDERS io rl sim render experiments)
   set(NSR_HEADERS_LEFT_OUT "")
 else()
-  set(NSR_HEADER_FOLDERS rl sim experiments)
+  set(NSR_HEADER_FOLDERS io rl sim experiments)
   set(NSR_HEADERS_LEFT_OUT PATTERN "episode_video.h" EXCLUDE)
   install(FILES "${PROJECT_SOURCE_DIR}/render/camera.h" DESTINATION "${NSR_INSTALL_INCLUDE_DIR}/render")
 endif()

@@ -39,7 +39,7 @@ target_compile_features(nsr_experiments PUBLIC cxx_std_20)
 target_compile_definitions(nsr_experiments PRIVATE NSR_DATA_DIR="${NSR_DATA_DIR}")
 # Whether render/ is built (1 or 0, experiments/rendering.h), for every target linked to this.
 target_compile_definitions(nsr_experiments PUBLIC NSR_WITH_RENDER=$<BOOL:${NSR_WITH_RENDER}>)
-target_link_libraries(nsr_experiments PUBLIC nsr_rl nsr_sim ${NSR_RENDER_LIBRARY} yaml-cpp)
+target_link_libraries(nsr_experiments PUBLIC nsr_io nsr_rl nsr_sim ${NSR_RENDER_LIBRARY} yaml-cpp)
 
 # ---------------------------------------------------------------------------------------------
 # nsr_cpu_check: the startup check of the CPU's instruction sets (cpu_check.h), compiled for the

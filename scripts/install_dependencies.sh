@@ -20,6 +20,7 @@ packages=(
   libassimp-dev     # mesh loading
   libccd-dev        # MPR convex collision, as MuJoCo collides the Slide puck (sim/mujoco_convex_collision)
   libyaml-cpp-dev
+  clang-format      # the format check of the C++ (scripts/check_format.sh)
   libcli11-dev      # the nsr command line
   libgtest-dev
   libgmock-dev

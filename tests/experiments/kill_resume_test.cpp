@@ -1,9 +1,9 @@
-// kill -9 at random moments (issue 14, item 5): `nsr train` and `nsr sweep` are started as child
-// processes, killed with SIGKILL at random times a few times, started again each time (`nsr train
-// --resume RUN`; the sweep resumes its unfinished runs by itself), and their final checkpoints
-// and progress.csv must equal an uninterrupted run's byte for byte, except for the declared
-// wall-clock fields (tests/experiments/fault_injection.h): no row lost or duplicated, no torn
-// file. scripts/kill_soak.sh does the same with more kills.
+// kill -9 at random moments: `nsr train` and `nsr sweep` are started as child processes, killed
+// with SIGKILL at random times a few times, started again each time (`nsr train --resume RUN`; the
+// sweep resumes its unfinished runs by itself), and their final checkpoints and progress.csv must
+// equal an uninterrupted run's byte for byte, except for the declared wall-clock fields
+// (tests/experiments/fault_injection.h): no row lost or duplicated, no torn file.
+// scripts/kill_soak.sh does the same with more kills.
 //
 // The random moments come from the seed NSR_KILL_SEED (default 14); each test prints its kill
 // times, so a failure can be replayed.
@@ -294,7 +294,8 @@ TEST_F(KillResumeTest, SweepKilledAtRandomMomentsFinishesWithTheUninterruptedRun
                     runs / "small" / ("seed" + std::to_string(seed)));
 }
 
-// A write killed half-way leaves its temporary file ("<file>.tmp-<pid>" of an atomic write,
+// A write killed half-way leaves its temporary file (io::AtomicFileWriter's
+// ".<stem>.tmp-<pid>-<n><ext>"; before it, "<file>.tmp-<pid>" of an atomic write,
 // "checkpoint.ckpt.tmp", a video encoder's ".partial" of an atomic write's file); a resume
 // removes them, in the run folder and in videos/, and nothing else.
 TEST_F(KillResumeTest, ResumeRemovesTheTemporaryFilesOfKilledWrites) {
@@ -305,10 +306,14 @@ TEST_F(KillResumeTest, ResumeRemovesTheTemporaryFilesOfKilledWrites) {
       0);
   const fs::path folder = runs / "small" / "seed0";
   fs::create_directories(folder / "videos");
-  const std::vector<std::string> stale{"progress.csv.tmp-4242", "checkpoint.ckpt.tmp",
-                                       "config.yaml.tmp-17", "videos/rl-video-episode-8.mp4.tmp-99",
-                                       "videos/rl-video-episode-8.mp4.tmp-99.partial"};
-  const std::vector<std::string> kept{"notes.tmpl", "videos/my.tmp-video.mp4", "my.tmp-x"};
+  const std::vector<std::string> stale{
+      ".progress.tmp-4242-0.csv", ".checkpoint.tmp-4242-3.ckpt", ".config.tmp-17-1.yaml",
+      ".finished.tmp-17-2", "videos/.rl-video-episode-8.tmp-99-5.mp4",
+      // the names of builds before io::AtomicFileWriter
+      "progress.csv.tmp-4242", "checkpoint.ckpt.tmp", "config.yaml.tmp-17",
+      "videos/rl-video-episode-8.mp4.tmp-99", "videos/rl-video-episode-8.mp4.tmp-99.partial"};
+  const std::vector<std::string> kept{"notes.tmpl", "videos/my.tmp-video.mp4", "my.tmp-x",
+                                      ".my.tmp-1.csv"};
   for (const std::string& file : stale) std::ofstream(folder / file) << "torn";
   for (const std::string& file : kept) std::ofstream(folder / file) << "mine";
   const ChildExit resumed =

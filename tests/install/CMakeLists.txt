@@ -10,5 +10,6 @@ add_test(NAME install_test
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh" "${PROJECT_BINARY_DIR}"
                  "${PROJECT_SOURCE_DIR}" ${NSR_INSTALL_TEST_PYTHON})
 # NSR_WITH_RENDER (ON or OFF): whether the installed nsr makes a snapshot or refuses it.
-set_tests_properties(install_test PROPERTIES TIMEOUT 600
+nsr_label_test(install_test slow)
+set_tests_properties(install_test PROPERTIES
   ENVIRONMENT "NSR_WITH_RENDER=$<IF:$<BOOL:${NSR_WITH_RENDER}>,ON,OFF>")
