@@ -8,8 +8,9 @@ include(GoogleTest)
 # ---------------------------------------------------------------------------------------------
 # Every test is either
 #   fast:   under 10 s in the Release build on the project's 2-core reference machine, or
-#   slow:   longer there, or longer than 2 min under ASan+UBSan (learning runs, sweeps and
-#           campaigns of real training, the install test);
+#   slow:   longer there, or longer than a minute under ASan+UBSan there (learning runs,
+#           sweeps and campaigns of real training, the scripted and random policies' 200
+#           episodes, the full-disk runs, the install test); CI runs the fast ones under ASan;
 # and may also be
 #   learning: its assertion is that training learns (a success rate or a return reached);
 #   render:   it draws frames or writes PNG or MP4 files (OSMesa, FFmpeg);
@@ -56,11 +57,11 @@ set(NSR_SLOW_TESTS_campaign_command_test
 set(NSR_SLOW_TESTS_plot_command_test
     "^PlotCommandTest\\.(FiguresAreDeterministic|RunDirsMayBeSeedFoldersOrParents)$")
 set(NSR_SLOW_TESTS_sweep_test
-    "^SweepTest\\.(KilledSweepSkipsFinishedRunsAndResumesTheOtherFromItsCheckpoint|InterruptIsPassedOnToTheRunsWhichCheckpointAndStop)$")
-set(NSR_SLOW_TESTS_scripted_policies_test
-    "^ScriptedPoliciesTest\\.(PickAndPlaceScriptSolvesFetchPickAndPlace|PushPolicySolvesFetchPush|SlidePolicyBeatsRandomOnFetchSlide)$")
+    "^SweepTest\\.(KilledSweepSkipsFinishedRunsAndResumesTheOtherFromItsCheckpoint|InterruptIsPassedOnToTheRunsWhichCheckpointAndStop|SweepKilledWithSigkillStopsItsRunAtACheckpoint)$")
+set(NSR_SLOW_TESTS_scripted_policies_test  # 200 episodes each; 1.5-6 min each under ASan
+    "^(ScriptedPoliciesTest\\.[A-Za-z]+PolicySolves|ScriptedPoliciesTest\\.PickAndPlaceScriptSolves|ScriptedPoliciesTest\\.SlidePolicyBeatsRandom|AllTasks/RandomActionsTest\\.)")
 set(NSR_SLOW_TESTS_reproduce_command_test "^ReproduceCommand\\.Figure3SmokeTableMatchesTheRuns$")
-set(NSR_SLOW_TESTS_full_disk_test "^FullDiskTest\\.TrainingVideo")
+set(NSR_SLOW_TESTS_full_disk_test "^FullDiskTest\\.")  # training runs: 1.3-1.7 min each under ASan
 set(NSR_RENDER_TESTS_full_disk_test "^FullDiskTest\\.(TrainingVideo|Png|Mp4)")
 set(NSR_RENDER_TESTS_train_command_test "^TrainCommandTest\\.EvaluationVideos")
 
