@@ -1,8 +1,10 @@
 # nsr-bullet run metadata
-git_commit: 9baa98f08a694c16148f8a5f387d80af3eaa43dd
+git_commit: 54accdb39db7619ebe4c27b228e4ab63eca81164  # the commit nsr was built from
 git_dirty: false
-simulator: "4cf67856ac08b197"
-started: 2026-12-21T18:15:43+0000
+source_commit: 112b9e9d6131fbf839ddc897fae05e8f549d073e  # the source tree's at the start: not this build's
+source_dirty: true
+simulator: "030f2cb8375e5896"
+started: 2026-12-25T11:47:53+0000
 host: vm
 cpu: "AMD EPYC"
 cpu_count: 2
