@@ -29,6 +29,11 @@ foreach(target IN LISTS NSR_INSTALLED_LIBRARIES)
   string(REPLACE "nsr_" "" export_name "${target}")
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
   target_include_directories(${target} INTERFACE "$<INSTALL_INTERFACE:${NSR_INSTALL_INCLUDE_DIR}>")
+  # Static libraries built with sanitizers need their runtimes in whatever links them.
+  if(NSR_SANITIZER_FLAGS)
+    string(REPLACE "," "$<COMMA>" sanitizer_flags "${NSR_SANITIZER_FLAGS}")
+    target_link_options(${target} INTERFACE "$<INSTALL_INTERFACE:${sanitizer_flags}>")
+  endif()
 endforeach()
 # Code that includes the headers must see Eigen's objects as the libraries do (16-byte aligned,
 # the top CMakeLists.txt says why), whatever its own -march.
