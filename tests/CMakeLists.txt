@@ -39,7 +39,7 @@ set(NSR_TEST_LABELS_train_command_test threads)
 set(NSR_TEST_LABELS_sweep_test threads)
 set(NSR_TEST_LABELS_fetch_reach_learning_test slow learning)
 set(NSR_TEST_LABELS_kill_resume_test slow threads)
-set(NSR_TEST_LABELS_rl_mpi_equivalence_test mpi threads)
+set(NSR_TEST_LABELS_rl_mpi_equivalence_test mpi)
 set(NSR_TEST_LABELS_episode_video_test render)
 set(NSR_TEST_LABELS_render_command_test render)
 foreach(render_test IN ITEMS scene_renderer_test snapshot_command_test video_encoder_test
@@ -63,7 +63,8 @@ set(NSR_SLOW_TESTS_scripted_policies_test  # 200 episodes each; 1.5-6 min each u
 set(NSR_SLOW_TESTS_reproduce_command_test "^ReproduceCommand\\.Figure3SmokeTableMatchesTheRuns$")
 set(NSR_SLOW_TESTS_full_disk_test "^FullDiskTest\\.")  # training runs: 1.3-1.7 min each under ASan
 set(NSR_RENDER_TESTS_full_disk_test "^FullDiskTest\\.(TrainingVideo|Png|Mp4)")
-set(NSR_RENDER_TESTS_train_command_test "^TrainCommandTest\\.EvaluationVideos")
+set(NSR_RENDER_TESTS_train_command_test
+    "^TrainCommandTest\\.(EvaluationVideos|RenderOfARunFolderIsItsPolicysEpisode)")
 
 # ---------------------------------------------------------------------------------------------
 # nsr_add_test(name source...)
