@@ -12,7 +12,10 @@ Then FetchPush with 2 envs on 1 and 2 threads: task_step_bench's BM_VectorPush2E
 nsr_bullet.VectorEnv (its next-step autoreset stands for the reset every 50 steps; both envs'
 steps counted). Prints the best of --repeats runs of each (C++ and Python runs interleaved), the
 Python/C++ ratios (the project's target: >= 0.85, Python at most 15 % slower), the 2-thread
-vector env against the single Python env (target: >= 1.8x), and the CPU model.
+vector env against the single Python env (target: >= 1.8x), the lockstep bound on that
+speed-up (BM_LockstepBoundPush2Envs: each vector step lasts as long as its slower env step),
+what two cores give two independent C++ processes (the machine's own scaling, which a shared
+VM does not always make 2x), and the CPU model.
 
 --seconds sets the Python measurements' length; the C++ benchmarks declare MinTime(3.0), which
 google benchmark (1.7) prefers to --benchmark_min_time, so theirs take at least 3 s each.
@@ -57,12 +60,34 @@ def cpu_model():
 def cpp_steps_per_s(benchmark, seconds):
     """env_steps_per_s of one run of a task_step_bench benchmark (named up to the '/' after
     which google benchmark appends min_time:.../real_time)."""
+    return cpp_counter(benchmark, "env_steps_per_s", seconds)
+
+
+def cpp_counter(benchmark, counter, seconds):
+    """The counter `counter` of one run of the task_step_bench benchmark `benchmark`."""
     command = [CPP_BENCH, f"--benchmark_filter=^{benchmark}/", "--benchmark_format=json",
                f"--benchmark_min_time={seconds}"]
     run = subprocess.run(command, capture_output=True, text=True)
     if run.returncode != 0:
         fail(f"{' '.join(command)} failed: {run.stderr.strip()[-300:]}")
-    return json.loads(run.stdout)["benchmarks"][0]["env_steps_per_s"]
+    return json.loads(run.stdout)["benchmarks"][0][counter]
+
+
+def cpp_two_processes_steps_per_s(seconds):
+    """Env steps/s of two task_step_bench BM_TaskStep/FetchPush processes run at once, summed:
+    what this machine's two cores give two independent envs right now (a shared VM's second
+    core is not always a whole one)."""
+    command = [CPP_BENCH, "--benchmark_filter=^BM_TaskStep/FetchPush/", "--benchmark_format=json",
+               f"--benchmark_min_time={seconds}"]
+    runs = [subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            for _ in range(2)]
+    total = 0.0
+    for run in runs:
+        stdout, stderr = run.communicate()
+        if run.returncode != 0:
+            fail(f"{' '.join(command)} failed: {stderr.strip()[-300:]}")
+        total += json.loads(stdout)["benchmarks"][0]["env_steps_per_s"]
+    return total
 
 
 def check_cpp_benchmarks(tasks, vector):
@@ -71,7 +96,8 @@ def check_cpp_benchmarks(tasks, vector):
                             text=True).stdout.split()
     needed = [f"BM_TaskStep/{task}/" for task in tasks]
     if vector:
-        needed += ["BM_VectorPush2Envs/threads:1/", "BM_VectorPush2Envs/threads:2/"]
+        needed += ["BM_VectorPush2Envs/threads:1/", "BM_VectorPush2Envs/threads:2/",
+                   "BM_LockstepBoundPush2Envs/"]
     missing = [name for name in needed if not any(test.startswith(name) for test in listed)]
     if missing:
         fail(f"task_step_bench has no benchmark {', '.join(n[:-1] for n in missing)} "
@@ -171,16 +197,30 @@ def measure(args, nsr_bullet):
     reference = python_single["FetchPush"]
     print(f"\n{'FetchPush, 2 envs':<20}{'C++ steps/s':>13}{'Python steps/s':>16}"
           f"{'Python/C++':>12}{'x single Python':>17}")
+    two_cores = None
     for threads in (1, 2):
-        cpp, python = best_of(
-            repeats, lambda: cpp_steps_per_s(f"BM_VectorPush2Envs/threads:{threads}", seconds),
-            lambda: python_vector_steps_per_s(nsr_bullet, threads, seconds, next(seeds)))
+        measurements = [
+            lambda: cpp_steps_per_s(f"BM_VectorPush2Envs/threads:{threads}", seconds),
+            lambda: python_vector_steps_per_s(nsr_bullet, threads, seconds, next(seeds))]
+        if threads == 2:  # the machine's own 2-core scaling, interleaved with the vector runs
+            measurements += [lambda: cpp_steps_per_s("BM_TaskStep/FetchPush", seconds),
+                             lambda: cpp_two_processes_steps_per_s(seconds)]
+        results = best_of(repeats, *measurements)
+        cpp, python = results[:2]
+        if threads == 2:
+            two_cores = results[3] / results[2]
         verdict = ("ok" if python / reference >= 1.8 else "below 1.8x") if threads == 2 else ""
         label = f"{threads} thread{'s' if threads > 1 else ''}"
         print(f"{label:<20}{cpp:>13.0f}{python:>16.0f}{python / cpp:>12.3f}"
               f"{python / reference:>16.2f}x  {verdict}", flush=True)
     print(f"(x single Python: against the single Python FetchPush env's {reference:.0f} "
           f"steps/s; acceptance for 2 threads: >= 1.8x)")
+    bound, = best_of(repeats, lambda: cpp_counter("BM_LockstepBoundPush2Envs", "lockstep_bound",
+                                                  seconds))
+    print(f"lockstep bound: {bound:.3f}x (the most 2 threads can give 2 envs stepped together, "
+          f"as each step waits for the slower env: task_step_bench's BM_LockstepBoundPush2Envs)")
+    print(f"two cores: {two_cores:.2f}x (two C++ FetchPush processes at once against one alone, "
+          f"measured between the 2-thread runs: below 2 where the VM's second core is shared)")
 
 
 def main():

@@ -2,7 +2,8 @@
 // steps per second under uniform random actions with a reset every 50 steps (reset time
 // included), one env on one thread, as MuJoCo's are measured by the `fetch_mj bench` harness
 // (MuJoCo 2.2.2 in C++, one core; bench/compare_with_mujoco.sh). With sim/vector_env, also
-// FetchPush with 2 envs on 1 and 2 threads.
+// FetchPush with 2 envs on 1 and 2 threads, and the bound that lockstep stepping sets on their
+// 2-thread speed-up (BM_LockstepBoundPush2Envs).
 //
 //   ./build/bench/task_step_bench            (or --benchmark_filter=TaskStep)
 //
@@ -12,6 +13,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -156,6 +159,42 @@ BENCHMARK(BM_VectorPush2Envs)
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(3.0)
     ->UseRealTime();
+
+// The most that 2 threads can speed up a vector of 2 FetchPush envs stepped in lockstep: the two
+// envs (seeded as VectorEnv seeds them, random actions, both reset every 50 steps) are stepped
+// one after the other on this thread, each step and reset timed alone. Each vector step lasts
+// as long as the slower of its two env steps, so the bound is (sum of all env steps' times) /
+// (sum over vector steps of the slower one's), reported as `lockstep_bound` (2 only if every
+// pair took equally long). The variation is the physics': contacts make some steps dearer.
+void BM_LockstepBoundPush2Envs(benchmark::State& state) {
+  using Clock = std::chrono::steady_clock;
+  std::unique_ptr<nsr::sim::FetchEnv> envs[2] = {nsr::sim::make_fetch_env("FetchPush"),
+                                                 nsr::sim::make_fetch_env("FetchPush")};
+  envs[0]->reset(1);
+  envs[1]->reset(2);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Eigen::VectorXd action(4);
+  double total_seconds = 0.0;   // every env step and reset, as one thread would take them
+  double slower_seconds = 0.0;  // per vector step, the slower env's
+  long iterations = 0;
+  for (auto _ : state) {
+    const bool reset = iterations > 0 && iterations % kEpisodeSteps == 0;
+    double seconds[2];
+    for (int i = 0; i < 2; ++i) {
+      for (Eigen::Index k = 0; k < action.size(); ++k) action[k] = uniform(rng);
+      const Clock::time_point start = Clock::now();
+      if (reset) envs[i]->reset();
+      envs[i]->step(action);
+      seconds[i] = std::chrono::duration<double>(Clock::now() - start).count();
+    }
+    total_seconds += seconds[0] + seconds[1];
+    slower_seconds += std::max(seconds[0], seconds[1]);
+    ++iterations;
+  }
+  state.counters["lockstep_bound"] = slower_seconds > 0 ? total_seconds / slower_seconds : 0.0;
+}
+BENCHMARK(BM_LockstepBoundPush2Envs)->Unit(benchmark::kMicrosecond)->MinTime(3.0)->UseRealTime();
 
 }  // namespace
 

@@ -1,5 +1,6 @@
 #include "sim/vector_env.h"
 
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -144,20 +145,42 @@ void VectorEnv::run_part(int thread, Job job) {
   }
 }
 
+namespace {
+
+// Polls done() until it is true or `microseconds` have passed; returns done()'s last value.
+// The clock is read every 64 polls. No PAUSE instruction: under KVM a loop of them makes the
+// hypervisor deschedule the spinning virtual CPU (pause-loop exiting), which is what the spin
+// is there to avoid.
+template <typename Done>
+bool spin_until(Done&& done, int microseconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(microseconds);
+  for (;;) {
+    for (int i = 0; i < 64; ++i) {
+      if (done()) return true;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return done();
+  }
+}
+
+}  // namespace
+
 void VectorEnv::run_job(Job job) {
   if (num_threads_ > 1) {
     {
       std::lock_guard lock(mutex_);
       job_ = job;
-      pending_ = num_threads_ - 1;
-      ++generation_;
+      pending_.store(num_threads_ - 1, std::memory_order_relaxed);
+      generation_.fetch_add(1, std::memory_order_release);
     }
     start_cv_.notify_all();
   }
   run_part(0, job);
   if (num_threads_ > 1) {
-    std::unique_lock lock(mutex_);
-    done_cv_.wait(lock, [this] { return pending_ == 0; });
+    const auto all_done = [this] { return pending_.load(std::memory_order_acquire) == 0; };
+    if (!spin_until(all_done, kSpinMicroseconds)) {
+      std::unique_lock lock(mutex_);
+      done_cv_.wait(lock, all_done);
+    }
     job_ = Job::kNone;
   }
   for (std::exception_ptr& error : errors_) {
@@ -172,18 +195,22 @@ void VectorEnv::run_job(Job job) {
 void VectorEnv::worker_loop(int thread) {
   std::uint64_t seen = 0;
   for (;;) {
-    Job job;
-    {
+    // The next job: seen on the spin (the acquire load pairs with run_job's release increment,
+    // so job_ and the job's inputs are visible), or else after sleeping for it.
+    const auto new_job = [&] { return generation_.load(std::memory_order_acquire) != seen; };
+    if (!spin_until(new_job, kSpinMicroseconds)) {
       std::unique_lock lock(mutex_);
-      start_cv_.wait(lock, [&] { return stop_ || generation_ != seen; });
+      start_cv_.wait(lock, [&] { return stop_ || new_job(); });
       if (stop_) return;
-      seen = generation_;
-      job = job_;
     }
+    seen = generation_.load(std::memory_order_acquire);
+    const Job job = job_;
     run_part(thread, job);
-    {
+    // The last worker done wakes the caller if it sleeps; taking the mutex orders this after
+    // the caller's check of pending_ (no lost wake-up).
+    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
       std::lock_guard lock(mutex_);
-      if (--pending_ == 0) done_cv_.notify_one();
+      done_cv_.notify_one();
     }
   }
 }

@@ -4,6 +4,7 @@
 // are bit-identical whatever the number of threads.
 
 #include <Eigen/Core>
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -80,13 +81,17 @@ class VectorEnv {
   std::vector<std::exception_ptr> errors_;            // per thread
 
   // The pool: workers wait for a new generation, run their part, and count down `pending_`.
+  // Both waits (a worker's for the next job, the caller's for the workers) first spin for up to
+  // kSpinMicroseconds on the atomics, then sleep on the condition variables: a step is a few
+  // hundred microseconds, and waking a sleeping thread costs tens of them on a VM.
+  static constexpr int kSpinMicroseconds = 100;
   std::vector<std::thread> workers_;
-  std::mutex mutex_;
+  std::mutex mutex_;  // guards the sleeping side of both waits and stop_
   std::condition_variable start_cv_;
   std::condition_variable done_cv_;
-  std::uint64_t generation_ = 0;
-  Job job_ = Job::kNone;
-  int pending_ = 0;
+  std::atomic<std::uint64_t> generation_ = 0;  // incremented (under mutex_) per job
+  Job job_ = Job::kNone;                       // written before generation_ is incremented
+  std::atomic<int> pending_ = 0;               // workers still running the job
   bool stop_ = false;
 };
 
