@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "python/bindings/array_checks.h"
+#include "rl/reset_with_rejection.h"
 
 namespace nsr::python {
 
@@ -65,6 +66,8 @@ py::array_t<double> PythonPolicy::act(const py::object& observation,
 }
 
 void bind_policy(py::module_& module) {
+  // The bound on one episode's rejected resets that training and `nsr eval` share.
+  module.attr("MAX_RESETS_PER_EPISODE") = nsr::rl::kMaxResetsPerEpisode;
   py::class_<PythonPolicy>(module, "Policy",
                            "The deterministic policy of a run trained by nsr train.")
       .def(py::init<const std::string&>(), py::arg("path"))

@@ -57,3 +57,22 @@ def test_bad_paths_and_inputs(trained_run, tmp_path):
         policy({"observation": np.zeros(25), "desired_goal": np.zeros(3)})
     with pytest.raises(ValueError, match="non-finite"):
         policy({"observation": np.full(10, np.nan), "desired_goal": np.zeros(3)})
+
+
+def test_evaluate_stops_a_reset_rejection_no_goal_clears(trained_run):
+    """A rejection distance beyond every goal of the task: evaluate raises the error that
+    training and `nsr eval` give, after their bounded number of resets, instead of looping."""
+    policy = nsr_bullet.load_policy(trained_run)
+
+    class FarRejection:  # the trained policy with a rejection no Reach goal can clear
+        task = policy.task
+        reset_rejection = 10.0
+
+        def __call__(self, obs):
+            return policy(obs)
+
+    with pytest.raises(RuntimeError) as e:
+        nsr_bullet.evaluate(FarRejection(), episodes=1)
+    message = str(e.value)
+    assert message.startswith(f"reset rejection: {nsr_bullet._core.MAX_RESETS_PER_EPISODE} resets")
+    assert "10.000000 m" in message and "\n" not in message
