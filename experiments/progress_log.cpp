@@ -227,6 +227,7 @@ ProgressLog::ProgressLog(const std::filesystem::path& path, std::int64_t resume_
         content += '\n';
         ++rows_;
         last_cycle_ = std::max(last_cycle_, row.cycle);
+        if (row.success_rate) last_success_rate_ = row.success_rate;
       }
     }
   }
@@ -271,6 +272,7 @@ void ProgressLog::append(const rl::CycleReport& report, std::int64_t global_cycl
   size_ += std::int64_t(line.size());
   ++rows_;
   last_cycle_ = global_cycle;
+  if (report.evaluated) last_success_rate_ = report.success_rate;
 }
 
 ProgressRow ProgressLog::row_of(const rl::CycleReport& report, std::int64_t global_cycle) {

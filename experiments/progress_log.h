@@ -94,6 +94,9 @@ class ProgressLog {
   const std::filesystem::path& path() const { return path_; }
   // Rows in the file (kept on resume plus appended).
   std::int64_t rows() const { return rows_; }
+  // The success rate of the last row that has one (kept on resume or appended); none before
+  // the first evaluation. A resumed run reports its last evaluation with it.
+  const std::optional<double>& last_success_rate() const { return last_success_rate_; }
 
   // Parses a progress.csv. The header must equal header(); a partial last line (no trailing
   // newline, as a killed writer leaves) is ignored; "\r\n" line ends are accepted. Throws
@@ -106,11 +109,12 @@ class ProgressLog {
   static ProgressRow row_of(const rl::CycleReport& report, std::int64_t global_cycle);
 
  private:
-  std::filesystem::path path_;    // progress.csv
-  int descriptor_ = -1;           // open for appending (O_APPEND)
-  std::int64_t size_ = 0;         // bytes in the file
-  std::int64_t rows_ = 0;         // rows in the file
-  std::int64_t last_cycle_ = -1;  // cycle of the last row (-1: none)
+  std::filesystem::path path_;               // progress.csv
+  int descriptor_ = -1;                      // open for appending (O_APPEND)
+  std::int64_t size_ = 0;                    // bytes in the file
+  std::int64_t rows_ = 0;                    // rows in the file
+  std::int64_t last_cycle_ = -1;             // cycle of the last row (-1: none)
+  std::optional<double> last_success_rate_;  // of the last row with an evaluation
 };
 
 }  // namespace nsr::experiments

@@ -92,6 +92,10 @@ TrainingRun::TrainingRun(const ExperimentConfig& config, const RunFolder& folder
   }
   if (rank_ == 0) {
     progress_ = std::make_unique<ProgressLog>(folder_.progress_file(), trainer_->cycles_done());
+    // A resumed run's last evaluation is its kept rows' (the finished marker and the progress
+    // line name it even when the run was killed after its last evaluation, or after its last
+    // cycle before the marker was written).
+    if (progress_->last_success_rate()) last_success_rate_ = *progress_->last_success_rate();
     tensorboard_ = std::make_unique<TensorBoardWriter>(folder_.tensorboard_folder());
     log(resume ? "resumed at cycle " + std::to_string(trainer_->cycles_done()) + ": " + banner()
                : "started: " + banner());

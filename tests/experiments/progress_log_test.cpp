@@ -180,6 +180,30 @@ TEST_F(ProgressLogTest, ResumeKeepsExactlyTheRowsBeforeTheCheckpoint) {
   for (int k = 0; k < 5; ++k) EXPECT_EQ(rows[k].cycle, k);
 }
 
+TEST_F(ProgressLogTest, LastSuccessRateIsTheLastEvaluatedRowsAlsoAfterResume) {
+  {
+    ProgressLog log(path_, 0);
+    EXPECT_FALSE(log.last_success_rate());  // no evaluation yet
+    log.append(report_of(0), 0);
+    EXPECT_FALSE(log.last_success_rate());
+    log.append(report_of(1, true), 1);  // success 0.25
+    log.append(report_of(2), 2);
+    ASSERT_TRUE(log.last_success_rate());
+    EXPECT_EQ(*log.last_success_rate(), 0.25);
+    log.append(report_of(3, true), 3);  // success 0.75
+    EXPECT_EQ(*log.last_success_rate(), 0.75);
+  }
+  // Resumed after 3 cycles: the evaluation of cycle 3 was dropped, cycle 1's is the last.
+  {
+    ProgressLog log(path_, 3);
+    ASSERT_TRUE(log.last_success_rate());
+    EXPECT_EQ(*log.last_success_rate(), 0.25);
+  }
+  // Resumed before any evaluated row: none.
+  ProgressLog log(path_, 1);
+  EXPECT_FALSE(log.last_success_rate());
+}
+
 TEST_F(ProgressLogTest, ResumeDropsAPartialLastLine) {
   write_rows(2);
   const std::string complete = file_text(path_);

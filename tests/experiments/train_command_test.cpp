@@ -68,6 +68,12 @@ std::vector<std::int64_t> cycles_of(const fs::path& progress) {
   return cycles;
 }
 
+// The whole content of a file.
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 // 0, 1, ..., n - 1.
 std::vector<std::int64_t> first_cycles(int n) {
   std::vector<std::int64_t> cycles;
@@ -220,6 +226,22 @@ TEST_F(TrainCommandTest, CtrlCStopsAfterACheckpointAndResumeContinues) {
   const std::string text((std::istreambuf_iterator<char>(log)), {});
   EXPECT_NE(text.find("stopped at cycle"), std::string::npos) << text;
   EXPECT_NE(text.find("resumed at cycle"), std::string::npos) << text;
+}
+
+// A run killed after its last cycle's checkpoint but before its finished marker: the resume
+// has no cycle left to run and writes the marker, with the last evaluation from progress.csv
+// (it once said "last success -1.000", none).
+TEST_F(TrainCommandTest, ResumeOfARunKilledBeforeItsFinishedMarkerWritesTheSameMarker) {
+  const std::string config = tiny_config(2);
+  const auto finished = run({"train", config});
+  ASSERT_EQ(finished.exit_code, 0) << finished.err;
+  const std::string marker = read_text(run_folder() / "finished");
+  ASSERT_EQ(marker.find("last success -1"), std::string::npos) << marker;
+  fs::remove(run_folder() / "finished");
+
+  const auto resumed = run({"train", "--resume", run_folder().string()});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(read_text(run_folder() / "finished"), marker);
 }
 
 // A bad camera list is a config error naming the file and line (also in a build without
