@@ -148,9 +148,9 @@ void VectorEnv::run_part(int thread, Job job) {
 namespace {
 
 // Polls done() until it is true or `microseconds` have passed; returns done()'s last value.
-// The clock is read every 64 polls. No PAUSE instruction: under KVM a loop of them makes the
-// hypervisor deschedule the spinning virtual CPU (pause-loop exiting), which is what the spin
-// is there to avoid.
+// The clock is read, and the CPU offered to other threads, every 64 polls. No PAUSE instruction:
+// under KVM a loop of them makes the hypervisor deschedule the spinning virtual CPU (pause-loop
+// exiting), which is what the spin is there to avoid.
 template <typename Done>
 bool spin_until(Done&& done, int microseconds) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(microseconds);
@@ -159,6 +159,9 @@ bool spin_until(Done&& done, int microseconds) {
       if (done()) return true;
     }
     if (std::chrono::steady_clock::now() >= deadline) return done();
+    // Hands the CPU to another runnable thread, if any: with more threads than free cores the
+    // thread this one waits for may need this very core (returns at once otherwise).
+    std::this_thread::yield();
   }
 }
 
