@@ -10,6 +10,7 @@
 #include "experiments/cli/sweep_command.h"
 #include "experiments/experiment_config.h"
 #include "experiments/paper_profile.h"
+#include "experiments/rendering.h"
 #include "experiments/run_folder.h"
 
 namespace nsr::cli {
@@ -55,9 +56,19 @@ int run_reproduce_command(const ReproduceArguments& args, std::ostream& out, std
   const std::string figure_file =
       args.out.empty() ? "figures/" + args.figure + "_" + args.profile + ".png" : args.out;
 
+  // Every config of the figure with the profile, loaded and checked (also that this build can
+  // make the videos it asks for) before the first run starts: a bad config is refused at once,
+  // not after the sweeps of the configs before it.
+  const std::vector<fs::path> config_paths = experiments::configs_in(figure_folder);
+  std::vector<std::string> overrides(profile.overrides.begin(), profile.overrides.end());
+  overrides.push_back("runs_dir=" + runs_dir);
+  for (const fs::path& config_path : config_paths)
+    experiments::check_config_renderable(
+        experiments::load_experiment_config(config_path.string(), overrides));
+
   // Every config of the figure, each swept over the profile's seeds.
   std::vector<std::string> run_dirs;
-  for (const fs::path& config_path : experiments::configs_in(figure_folder)) {
+  for (const fs::path& config_path : config_paths) {
     const std::string config_file = config_path.string();
     SweepArguments sweep;
     sweep.positional = {config_file};

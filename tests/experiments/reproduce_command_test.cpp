@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -100,6 +101,35 @@ TEST(ReproduceCommand, UnknownFigureAndProfile) {
   EXPECT_NE(result.err.find("unknown profile 'huge' (known: paper, quick, smoke)"),
             std::string::npos)
       << result.err;
+}
+
+// A figure whose second config is bad: refused before the first config's sweep starts, with the
+// config error naming the file (the data directory is a scratch one holding that figure and
+// the project's robot).
+TEST(ReproduceCommand, ABadConfigOfTheFigureIsRefusedBeforeAnyRun) {
+  const fs::path data = fs::temp_directory_path() /
+                        ("nsr_reproduce_test_" + std::to_string(::getpid()) + "_bad_config");
+  fs::remove_all(data);
+  fs::create_directories(data / "experiments" / "paper" / "figx");
+  fs::create_directories(data / "experiments" / "paper" / "profiles");
+  for (const char* folder : {"robots", "meshes"})  // the robot, for a data folder to be one
+    fs::create_directory_symlink(fs::path(NSR_PROJECT_DIR) / folder, data / folder);
+  std::ofstream(data / "experiments" / "paper" / "profiles" / "smoke.yaml")
+      << "seeds: 1\nepochs: 1\n";
+  std::ofstream(data / "experiments" / "paper" / "figx" / "a_good.yaml")
+      << "name: good\ntask: FetchReach\nmethod: none\n";
+  std::ofstream(data / "experiments" / "paper" / "figx" / "b_bad.yaml")
+      << "name: bad\ntask: FetchReach\nmethod: none\nno_such_key: 1\n";
+  const fs::path runs = data / "runs";
+  ::setenv("NSR_BULLET_DATA_DIR", data.c_str(), 1);
+  const auto result = test_support::run({"reproduce", "figx", "--runs-dir", runs.string()});
+  ::unsetenv("NSR_BULLET_DATA_DIR");
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_NE(result.err.find("b_bad.yaml"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("no_such_key"), std::string::npos) << result.err;
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+  EXPECT_FALSE(fs::exists(runs)) << "a run started before the bad config was refused";
+  fs::remove_all(data);
 }
 
 }  // namespace
