@@ -1,8 +1,10 @@
 # nsr-bullet run metadata
-git_commit: e6a53dfeb7e67d5399f8634c1f2fdaf2356af2e2
+git_commit: 54accdb39db7619ebe4c27b228e4ab63eca81164  # the commit nsr was built from
 git_dirty: false
-simulator: "8a44777224f7c90d"
-started: 2026-12-21T19:22:33+0000
+source_commit: 9a592bbc8e86d9a681e4f7650e1c892e0ca879b9  # the source tree's at the start: not this build's
+source_dirty: true
+simulator: "030f2cb8375e5896"
+started: 2026-12-25T12:56:33+0000
 host: vm
 cpu: "AMD EPYC"
 cpu_count: 2
