@@ -19,6 +19,7 @@
 
 #include "experiments/progress_log.h"
 #include "tests/experiments/run_in_process.h"
+#include "tests/experiments/scratch_folder.h"
 
 namespace nsr::cli {
 namespace {
@@ -107,9 +108,7 @@ TEST(ReproduceCommand, UnknownFigureAndProfile) {
 // config error naming the file (the data directory is a scratch one holding that figure and
 // the project's robot).
 TEST(ReproduceCommand, ABadConfigOfTheFigureIsRefusedBeforeAnyRun) {
-  const fs::path data = fs::temp_directory_path() /
-                        ("nsr_reproduce_test_" + std::to_string(::getpid()) + "_bad_config");
-  fs::remove_all(data);
+  const fs::path data = test_support::fresh_test_folder("nsr_reproduce_test");
   fs::create_directories(data / "experiments" / "paper" / "figx");
   fs::create_directories(data / "experiments" / "paper" / "profiles");
   for (const char* folder : {"robots", "meshes"})  // the robot, for a data folder to be one

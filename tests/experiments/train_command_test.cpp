@@ -21,6 +21,7 @@
 #include "experiments/rendering.h"
 #include "experiments/tensorboard_writer.h"
 #include "sim/simulator_fingerprint.h"
+#include "tests/experiments/child_process.h"
 #include "tests/experiments/run_in_process.h"
 #include "tests/experiments/scratch_folder.h"
 
@@ -32,6 +33,7 @@ namespace nsr::cli {
 namespace {
 
 namespace fs = std::filesystem;
+using nsr::test_support::read_text;
 using test_support::run;
 
 // A fresh temporary folder per test, removed afterwards.
@@ -66,12 +68,6 @@ std::vector<std::int64_t> cycles_of(const fs::path& progress) {
   std::vector<std::int64_t> cycles;
   for (const auto& row : experiments::ProgressLog::read(progress)) cycles.push_back(row.cycle);
   return cycles;
-}
-
-// The whole content of a file.
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 // 0, 1, ..., n - 1.
