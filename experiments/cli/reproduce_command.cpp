@@ -10,7 +10,6 @@
 #include "experiments/cli/sweep_command.h"
 #include "experiments/experiment_config.h"
 #include "experiments/paper_profile.h"
-#include "experiments/rendering.h"
 #include "experiments/run_folder.h"
 
 namespace nsr::cli {
@@ -56,34 +55,31 @@ int run_reproduce_command(const ReproduceArguments& args, std::ostream& out, std
   const std::string figure_file =
       args.out.empty() ? "figures/" + args.figure + "_" + args.profile + ".png" : args.out;
 
-  // Every config of the figure with the profile, loaded and checked (also that this build can
-  // make the videos it asks for) before the first run starts: a bad config is refused at once,
-  // not after the sweeps of the configs before it.
-  const std::vector<fs::path> config_paths = experiments::configs_in(figure_folder);
-  std::vector<std::string> overrides(profile.overrides.begin(), profile.overrides.end());
-  overrides.push_back("runs_dir=" + runs_dir);
-  for (const fs::path& config_path : config_paths)
-    experiments::check_config_renderable(
-        experiments::load_experiment_config(config_path.string(), overrides));
-
-  // Every config of the figure, each swept over the profile's seeds.
-  std::vector<std::string> run_dirs;
-  for (const fs::path& config_path : config_paths) {
-    const std::string config_file = config_path.string();
+  // Every config of the figure, each swept over the profile's seeds. Every sweep is checked
+  // (every grid point's config loaded, as the sweep does) before the first one starts: a bad
+  // config is refused at once, not after the sweeps of the configs before it.
+  std::vector<SweepArguments> sweeps;
+  std::vector<std::string> run_dirs;  // runs_dir/<config name>, one per config
+  for (const fs::path& config_path : experiments::configs_in(figure_folder)) {
     SweepArguments sweep;
-    sweep.positional = {config_file};
+    sweep.positional = {config_path.string()};
     sweep.positional.insert(sweep.positional.end(), profile.overrides.begin(),
                             profile.overrides.end());
     sweep.positional.push_back("runs_dir=" + runs_dir);
     sweep.seeds = "0-" + std::to_string(profile.seeds - 1);
     sweep.jobs = args.jobs;
     sweep.program = args.program;
-    out << "reproduce " << args.figure << " (" << args.profile << "): " << config_file << '\n';
+    check_sweep_arguments(sweep);
+    sweeps.push_back(std::move(sweep));
+    const experiments::ExperimentConfig config = experiments::load_experiment_config(
+        config_path.string(), {profile.overrides.begin(), profile.overrides.end()});
+    run_dirs.push_back((fs::path(runs_dir) / config.name).string());
+  }
+  for (const SweepArguments& sweep : sweeps) {
+    out << "reproduce " << args.figure << " (" << args.profile << "): " << sweep.positional.front()
+        << '\n';
     const int code = run_sweep_command(sweep, out, err);
     if (code != 0) return code;
-    const experiments::ExperimentConfig config = experiments::load_experiment_config(
-        config_file, {profile.overrides.begin(), profile.overrides.end()});
-    run_dirs.push_back((fs::path(runs_dir) / config.name).string());
   }
 
   // The figure, its tables and the wall-clock chart.

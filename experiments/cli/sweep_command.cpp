@@ -429,6 +429,8 @@ CLI::App* add_sweep_command(CLI::App& app, SweepArguments& args) {
   return sweep;
 }
 
+void check_sweep_arguments(const SweepArguments& args) { plan_from_arguments(args); }
+
 int run_sweep_command(const SweepArguments& args, std::ostream& out, std::ostream& err) {
   // The grid, all of it checked before anything runs.
   const SweepPlan plan = plan_from_arguments(args);

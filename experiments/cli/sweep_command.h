@@ -64,4 +64,8 @@ CLI::App* add_sweep_command(CLI::App& app, SweepArguments& args);
 // SIGINT or SIGTERM stopped the sweep.
 int run_sweep_command(const SweepArguments& args, std::ostream& out, std::ostream& err);
 
+// The checks run_sweep_command makes before any run starts (the command line, and every grid
+// point's config loaded and checked), without running anything: throws as it does.
+void check_sweep_arguments(const SweepArguments& args);
+
 }  // namespace nsr::cli

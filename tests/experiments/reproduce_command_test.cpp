@@ -108,7 +108,7 @@ TEST(ReproduceCommand, UnknownFigureAndProfile) {
 // config error naming the file (the data directory is a scratch one holding that figure and
 // the project's robot).
 TEST(ReproduceCommand, ABadConfigOfTheFigureIsRefusedBeforeAnyRun) {
-  const fs::path data = test_support::fresh_test_folder("nsr_reproduce_test");
+  const fs::path data = nsr::test_support::fresh_test_folder("nsr_reproduce_test");
   fs::create_directories(data / "experiments" / "paper" / "figx");
   fs::create_directories(data / "experiments" / "paper" / "profiles");
   for (const char* folder : {"robots", "meshes"})  // the robot, for a data folder to be one
