@@ -1,10 +1,13 @@
 #include "python/bindings/fetch_env_binding.h"
 
+#include <pybind11/stl.h>
+
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
 #include "python/bindings/array_checks.h"
+#include "rl/reset_with_rejection.h"
 #if NSR_WITH_RENDER
 #include "render/scene_renderer.h"
 #endif
@@ -56,6 +59,18 @@ py::tuple PythonFetchEnv::reset(const py::object& seed, const py::object& object
     py::gil_scoped_release release;
     lock.lock();
     env_->reset(s, overrides);
+  }
+  return observation_arrays();
+}
+
+py::tuple PythonFetchEnv::reset_with_rejection(const py::object& seed,
+                                               std::optional<double> distance) {
+  const std::optional<std::uint64_t> s = read_seed(seed, id() + ": seed");
+  std::unique_lock lock(mutex_, std::defer_lock);
+  {
+    py::gil_scoped_release release;
+    lock.lock();
+    rl::reset_with_rejection(*env_, s, distance);
   }
   return observation_arrays();
 }
@@ -135,6 +150,9 @@ void bind_fetch_env(py::module_& module) {
            py::arg("gripper_xy") = py::none(),
            "reset(seed=None, object_xy=None, goal=None, gripper_xy=None) -> (observation, "
            "achieved_goal, desired_goal)")
+      .def("reset_with_rejection", &PythonFetchEnv::reset_with_rejection, py::arg("seed"),
+           py::arg("distance"),
+           "reset_with_rejection(seed, distance) -> (observation, achieved_goal, desired_goal)")
       .def("step", &PythonFetchEnv::step, py::arg("action"),
            "step(action) -> (observation, achieved_goal, desired_goal, reward, is_success, "
            "truncated)")

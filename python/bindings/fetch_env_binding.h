@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "experiments/rendering.h"
@@ -35,6 +36,12 @@ class PythonFetchEnv {
   // the C++ env's reset with its overrides (None: sampled); the seed restarts the env's stream.
   pybind11::tuple reset(const pybind11::object& seed, const pybind11::object& object_xy,
                         const pybind11::object& goal, const pybind11::object& gripper_xy);
+  // reset_with_rejection(seed, distance) -> (observation, achieved_goal, desired_goal): the
+  // reset that training and `nsr eval` start their episodes with (rl/reset_with_rejection.h):
+  // reset(seed), then again while the achieved goal lies within `distance` (None: no rejection)
+  // of the desired one; RuntimeError when no goal clears it within the bound.
+  pybind11::tuple reset_with_rejection(const pybind11::object& seed,
+                                       std::optional<double> distance);
   // step(action) -> (observation, achieved_goal, desired_goal, reward, is_success, truncated).
   // The action (4 numbers) is clipped to [-1, 1] by the env; a wrong shape or a non-finite
   // value is a ValueError.

@@ -77,6 +77,12 @@ class FetchEnv(_Base):
             super().reset(seed=seed)
         return _goal_observation(observation, achieved, desired), {}
 
+    def _reset_with_rejection(self, seed, distance):
+        """reset(seed=seed), then reset() again while the achieved goal lies within `distance`
+        of the desired one (None: no rejection), as training and `nsr eval` start episodes (the
+        C++ rule: RuntimeError after a bounded number of rejected resets). Returns the obs."""
+        return _goal_observation(*self._env.reset_with_rejection(seed, distance))
+
     def step(self, action):
         """One env step (20 substeps of 2 ms). The action (4 numbers) is clipped to [-1, 1]; a
         wrong shape or a non-finite value raises ValueError."""

@@ -2,8 +2,6 @@
 
 import os
 
-import numpy as np
-
 from nsr_bullet import _core
 
 
@@ -41,26 +39,6 @@ def load_policy(path):
     return Policy(path)
 
 
-def _reset_with_rejection(env, seed, distance):
-    """env.reset(seed=seed), then env.reset() again while the achieved goal lies within
-    `distance` of the desired one (no rejection for None), as training and `nsr eval` start
-    their episodes; raises RuntimeError with their message after as many resets in a row as
-    they allow (no goal of the task lies farther away)."""
-    obs, _ = env.reset(seed=seed)
-    if distance is None:
-        return obs
-    resets = 1
-    while np.linalg.norm(obs["achieved_goal"] - obs["desired_goal"]) <= distance:
-        if resets == _core.MAX_RESETS_PER_EPISODE:
-            raise RuntimeError(
-                f"reset rejection: {resets} resets in a row started with the goal within "
-                f"{distance:.6f} m of the achieved goal (reset_rejection); no goal of this task "
-                f"lies farther away")
-        obs, _ = env.reset()
-        resets += 1
-    return obs
-
-
 def evaluate(policy, episodes=100, seed=1000000, env=None):
     """Success rate of `policy` over `episodes` episodes reset with seeds seed, seed + 1, ...,
     as `nsr eval` computes it (same defaults, the run's reset rejection); env: a FetchEnv of the
@@ -71,7 +49,7 @@ def evaluate(policy, episodes=100, seed=1000000, env=None):
         env = FetchEnv(policy.task)
     successes = 0
     for episode in range(episodes):
-        obs = _reset_with_rejection(env, seed + episode, policy.reset_rejection)
+        obs = env._reset_with_rejection(seed + episode, policy.reset_rejection)
         info = {"is_success": 0.0}
         for _ in range(env.max_episode_steps):
             obs, _, _, _, info = env.step(policy(obs))
