@@ -63,31 +63,27 @@ def cpp_steps_per_s(benchmark, seconds):
     return cpp_counter(benchmark, "env_steps_per_s", seconds)
 
 
-def cpp_counter(benchmark, counter, seconds):
-    """The counter `counter` of one run of the task_step_bench benchmark `benchmark`."""
+def cpp_counter(benchmark, counter, seconds, processes=1):
+    """The counter `counter` of the task_step_bench benchmark `benchmark`, summed over
+    `processes` runs of it at once."""
     command = [CPP_BENCH, f"--benchmark_filter=^{benchmark}/", "--benchmark_format=json",
                f"--benchmark_min_time={seconds}"]
-    run = subprocess.run(command, capture_output=True, text=True)
-    if run.returncode != 0:
-        fail(f"{' '.join(command)} failed: {run.stderr.strip()[-300:]}")
-    return json.loads(run.stdout)["benchmarks"][0][counter]
-
-
-def cpp_two_processes_steps_per_s(seconds):
-    """Env steps/s of two task_step_bench BM_TaskStep/FetchPush processes run at once, summed:
-    what this machine's two cores give two independent envs right now (a shared VM's second
-    core is not always a whole one)."""
-    command = [CPP_BENCH, "--benchmark_filter=^BM_TaskStep/FetchPush/", "--benchmark_format=json",
-               f"--benchmark_min_time={seconds}"]
     runs = [subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-            for _ in range(2)]
+            for _ in range(processes)]
     total = 0.0
     for run in runs:
         stdout, stderr = run.communicate()
         if run.returncode != 0:
             fail(f"{' '.join(command)} failed: {stderr.strip()[-300:]}")
-        total += json.loads(stdout)["benchmarks"][0]["env_steps_per_s"]
+        total += json.loads(stdout)["benchmarks"][0][counter]
     return total
+
+
+def cpp_two_processes_steps_per_s(seconds):
+    """Env steps/s of two BM_TaskStep/FetchPush processes run at once, summed: what this
+    machine's two cores give two independent envs right now (a shared VM's second core is not
+    always a whole one)."""
+    return cpp_counter("BM_TaskStep/FetchPush", "env_steps_per_s", seconds, processes=2)
 
 
 def check_cpp_benchmarks(tasks, vector):
